@@ -1,0 +1,15 @@
+# The quadrotor of Garimella et al. (CDC 2016), Fig. 2: 0.5 kg, J = diag(.003,.003,.005) kg m^2.
+# Top-level keys: the companion's model of the vehicle (docs/CONTRACTS.md). `sim:` is the simulator's.
+name: paper_quadrotor
+mav_type: quadrotor
+mass_kg: 0.5                       # paper
+inertia_kgm2: [0.003, 0.003, 0.005]  # paper, body FRD
+thrust_axis_frd: [0, 0, -1]        # rotors push along body -z (up when level)
+gravity_mps2: 9.81
+max_thrust_n: 10.0                 # 4 x 2.5 N: hover (4.905 N) at ~0.49, like PX4 SIH
+hover_thrust: 0.4905               # 4.905 N / 10 N
+thrust_min: 0.05                   # keep the rotors spinning; PX4 idles near this
+thrust_max: 0.95                   # leave 5 % for the rate loop's attitude authority
+linear_drag_nspm: 0.0              # the paper's model has no drag
+rate_max_radps: [6.0, 6.0, 3.5]    # small airframe: roll/pitch 344 deg/s, yaw 200 deg/s (MC_YAWRATE_MAX)
+radius_m: 0.15                     # rotor tip to centre

@@ -1,0 +1,147 @@
+"""Every frame and unit conversion of the product, in one place (docs/CONTRACTS.md).
+
+World frames: NED (x north, y east, z down; PX4/MAVLink) and ENU (x east, y north, z up; maps).
+Body frames: FRD (PX4) and FLU (ROS). Quaternions are `q_wxyz`, body -> world.
+
+>>> import numpy as np
+>>> enu_to_ned(np.array([1.0, 2.0, 3.0]))
+array([ 2.,  1., -3.])
+>>> ned_to_enu(enu_to_ned(np.array([1.0, 2.0, 3.0])))
+array([1., 2., 3.])
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# The permutation taking ENU coordinates to NED coordinates (its own inverse).
+_ENU_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+# FRD <-> FLU: flip y and z (its own inverse).
+_FRD_FLU = np.diag([1.0, -1.0, -1.0])
+
+WORLD_FRAMES = ("ENU", "NED")
+
+
+def enu_to_ned(v_enu: np.ndarray) -> np.ndarray:
+    """Vector(s) (..., 3) from ENU to NED."""
+    return np.asarray(v_enu, dtype=float) @ _ENU_NED.T
+
+
+def ned_to_enu(v_ned: np.ndarray) -> np.ndarray:
+    """Vector(s) (..., 3) from NED to ENU."""
+    return np.asarray(v_ned, dtype=float) @ _ENU_NED.T
+
+
+def map_to_ned(v_map: np.ndarray, frame: str) -> np.ndarray:
+    """Vector(s) from a map's declared frame ('ENU' or 'NED') to NED."""
+    if frame == "NED":
+        return np.array(v_map, dtype=float)
+    if frame == "ENU":
+        return enu_to_ned(v_map)
+    raise ValueError(f"unknown world frame {frame!r}; expected one of {WORLD_FRAMES}")
+
+
+def ned_to_map(v_ned: np.ndarray, frame: str) -> np.ndarray:
+    """Vector(s) from NED to a map's declared frame ('ENU' or 'NED')."""
+    if frame == "NED":
+        return np.array(v_ned, dtype=float)
+    if frame == "ENU":
+        return ned_to_enu(v_ned)
+    raise ValueError(f"unknown world frame {frame!r}; expected one of {WORLD_FRAMES}")
+
+
+def frd_to_flu(v_frd: np.ndarray) -> np.ndarray:
+    """Body vector(s) from FRD to FLU (also the inverse)."""
+    return np.asarray(v_frd, dtype=float) @ _FRD_FLU
+
+
+def flu_to_frd(v_flu: np.ndarray) -> np.ndarray:
+    """Body vector(s) from FLU to FRD."""
+    return np.asarray(v_flu, dtype=float) @ _FRD_FLU
+
+
+def quat_to_rot(q_wxyz: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a unit quaternion (w, x, y, z): v_world = R @ v_body.
+
+    The quaternion is normalized first; a zero or non-finite quaternion raises ValueError.
+    """
+    q = np.asarray(q_wxyz, dtype=float)
+    n = float(np.linalg.norm(q))
+    if not np.isfinite(n) or n < 1e-9:
+        raise ValueError(f"quaternion {q.tolist()} is not a rotation")
+    w, x, y, z = q / n
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def rot_to_quat(R: np.ndarray) -> np.ndarray:
+    """Unit quaternion (w, x, y, z) with w >= 0 of a rotation matrix (Shepperd's method)."""
+    R = np.asarray(R, dtype=float)
+    tr = np.trace(R)
+    if tr > 0:
+        s = 2.0 * np.sqrt(tr + 1.0)
+        q = [0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s]
+    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
+        q = [(R[2, 1] - R[1, 2]) / s, 0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s]
+    elif R[1, 1] > R[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
+        q = [(R[0, 2] - R[2, 0]) / s, (R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s]
+    else:
+        s = 2.0 * np.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
+        q = [(R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s]
+    q = np.array(q)
+    q /= np.linalg.norm(q)
+    return q if q[0] >= 0 else -q
+
+
+def quat_mul(a_wxyz: np.ndarray, b_wxyz: np.ndarray) -> np.ndarray:
+    """Hamilton product a * b (apply b first, then a)."""
+    aw, ax, ay, az = a_wxyz
+    bw, bx, by, bz = b_wxyz
+    return np.array([
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    ])
+
+
+# Rotation of FLU body axes into FRD, and of ENU world axes into NED, as quaternions.
+Q_FRD_FLU = np.array([0.0, 1.0, 0.0, 0.0])           # 180 deg about x
+Q_NED_ENU = np.array([0.0, np.sqrt(0.5), np.sqrt(0.5), 0.0])  # x<->y swap, z flip
+
+
+def quat_ned_frd_to_enu_flu(q_ned_frd: np.ndarray) -> np.ndarray:
+    """Attitude FRD->NED (PX4) as FLU->ENU (ROS): q_enu_flu = q_enu_ned * q_ned_frd * q_frd_flu."""
+    q_enu_ned = Q_NED_ENU * np.array([1, -1, -1, -1])  # inverse of a unit quaternion
+    q = quat_mul(quat_mul(q_enu_ned, np.asarray(q_ned_frd, float)), Q_FRD_FLU)
+    return q if q[0] >= 0 else -q
+
+
+def quat_enu_flu_to_ned_frd(q_enu_flu: np.ndarray) -> np.ndarray:
+    """Inverse of quat_ned_frd_to_enu_flu."""
+    q_frd_flu_inv = Q_FRD_FLU * np.array([1, -1, -1, -1])
+    q = quat_mul(quat_mul(Q_NED_ENU, np.asarray(q_enu_flu, float)), q_frd_flu_inv)
+    return q if q[0] >= 0 else -q
+
+
+def euler_frd_from_rot(R_ned_frd: np.ndarray) -> np.ndarray:
+    """(roll, pitch, yaw) in rad, ZYX convention, as in MAVLink ATTITUDE."""
+    R = np.asarray(R_ned_frd, dtype=float)
+    roll = np.arctan2(R[2, 1], R[2, 2])
+    pitch = -np.arcsin(np.clip(R[2, 0], -1.0, 1.0))
+    yaw = np.arctan2(R[1, 0], R[0, 0])
+    return np.array([roll, pitch, yaw])
+
+
+def rot_from_euler(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """R_ned_frd from ZYX Euler angles (rad)."""
+    cr, sr, cp, sp, cy, sy = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch), np.cos(yaw), np.sin(yaw)
+    return np.array([
+        [cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy],
+        [cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy],
+        [-sp, sr * cp, cr * cp],
+    ])
