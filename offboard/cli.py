@@ -1,0 +1,121 @@
+"""The `offboard` command: fly, daemon, goto, hold, status, reproduce, bench (docs/COMPANION.md)."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+
+
+def _log_json(event: str, **kw) -> None:
+    """One structured line per event on stderr."""
+    doc = {"t": round(time.time(), 3), "event": event, **kw}
+    sys.stderr.write(json.dumps(doc, default=str) + "\n")
+
+
+def _quiet_log(event: str, **kw) -> None:
+    pass
+
+
+def _finite_rate(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not 1.0 <= v <= 250.0:
+        raise argparse.ArgumentTypeError(f"{v:g} Hz is outside 1..250")
+    return v
+
+
+def _float(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+
+
+def _common_flight(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--map", help="obstacle map (YAML, format 1)")
+    p.add_argument("--vehicle", help="vehicle name (configs/vehicles/NAME.yaml) or file")
+    p.add_argument("--gains", help="gains file (configs/gains/*.yaml)")
+    p.add_argument("--rate", type=_finite_rate, default=100.0, help="setpoint rate, Hz (1..250, default 100)")
+    p.add_argument("--backend", choices=("pymavlink", "mavsdk"), default="pymavlink")
+    p.add_argument("--hover-thrust", type=_float, help="override the vehicle file's believed hover thrust (0..1)")
+    p.add_argument("--connect-timeout", type=_float, default=10.0, help="seconds to wait for the autopilot")
+    p.add_argument("--clearance-margin", type=_float, help="abort below this clearance, m (default: vehicle radius)")
+    p.add_argument("--pos-tol", type=_float, default=0.2, help="goal reached within this distance, m")
+    p.add_argument("--vel-tol", type=_float, default=0.2, help="... and below this speed, m/s")
+    p.add_argument("--quiet", action="store_true", help="no status line, no event lines")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="offboard", description="Gyroscopic obstacle-avoiding offboard companion for PX4")
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    f = sub.add_parser("fly", help="fly one mission to a goal, then hold or land")
+    _common_flight(f)
+    f.add_argument("--scenario", help="scenario file (map, vehicle, gains, start, goal); flags override")
+    f.add_argument("--goal", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="goal, map frame")
+    f.add_argument("--start", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="start/climb point, map frame")
+    f.add_argument("--connect", help="autopilot URL (udpin://0.0.0.0:14540 ...); none: bundled simulator")
+    f.add_argument("--lockstep", action="store_true", help="with --connect: the simulator runs lockstep")
+    f.add_argument("--realtime", action="store_true", help="bundled simulator in real time (default lockstep)")
+    f.add_argument("--airborne", action="store_true", help="bundled simulator starts hovering at --start")
+    f.add_argument("--land", action="store_true", help="land at the goal instead of holding")
+    f.add_argument("--t-max", type=_float, help="mission time limit, s")
+    f.add_argument("--log", help="per-tick CSV (map frame)")
+    f.add_argument("--summary", help="summary JSON")
+    f.add_argument("--plot", help="directory for PNG plots")
+    f.add_argument("--sim-truth-log", help="bundled simulator: its truth log CSV")
+    f.add_argument("--sim-param", action="append", metavar="NAME=VALUE", help="bundled simulator parameter")
+    f.add_argument("--verbose", action="store_true", help="one JSON line per mission event on stderr")
+
+    d = sub.add_parser("daemon", help="long-running: takes goals over a local control socket")
+    _common_flight(d)
+    d.add_argument("--connect", required=True, help="autopilot URL")
+    d.add_argument("--control", help="control socket: tcp://127.0.0.1:PORT or unix:///PATH")
+    d.add_argument("--lockstep", action="store_true", help="the simulator runs lockstep")
+    d.add_argument("--start", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="take-off point, map frame")
+
+    for name, hlp in (("goto", "send a goal to the daemon"), ("hold", "ask the daemon to hold"),
+                      ("status", "print the daemon's status"), ("reload-map", "ask the daemon to reload its map")):
+        c = sub.add_parser(name, help=hlp)
+        if name == "goto":
+            c.add_argument("goal", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="goal, map frame")
+        c.add_argument("--control", help="daemon control socket (default: $OFFBOARD_CONTROL or the daemon's default)")
+        c.add_argument("--timeout", type=_float, default=5.0)
+
+    sub.add_parser("reproduce", help="in-process paper reproduction (offboard.reproduce)", add_help=False)
+    sub.add_parser("bench", help="benchmarks (benchmarks.__main__)", add_help=False)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in ("reproduce", "bench"):
+        return _delegate(argv[0], argv[1:])
+    a = build_parser().parse_args(argv)
+    try:
+        if a.command == "fly":
+            from .mission.fly import run_fly
+            return run_fly(a, _log_json if a.verbose else _quiet_log)
+        if a.command == "daemon":
+            from .daemon.service import run_daemon
+            return run_daemon(a, _log_json)
+        from .daemon.client import run_client
+        return run_client(a)
+    except KeyboardInterrupt:
+        print("offboard: interrupted", file=sys.stderr)
+        return 130
+
+
+def _delegate(name: str, rest: list[str]) -> int:
+    try:
+        if name == "reproduce":
+            from .reproduce import main as sub_main
+        else:
+            from benchmarks.__main__ import main as sub_main
+    except ImportError as exc:
+        print(f"offboard {name}: not available in this installation ({exc})", file=sys.stderr)
+        return 2
+    return int(sub_main(rest) or 0)

@@ -1,0 +1,1 @@
+"""The long-running companion: reconnecting link, goals over a local control socket."""

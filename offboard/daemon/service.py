@@ -1,0 +1,192 @@
+"""`offboard daemon`: supervise the link, fly goals sent over the control socket.
+
+Re-entry policy (docs/COMPANION.md): after a failsafe, a pilot override or a lost link the daemon
+never re-enters OFFBOARD by itself; only a new `goto` does. SIGHUP reloads the map; SIGTERM asks
+PX4 for Hold (if the vehicle is armed) and exits.
+"""
+from __future__ import annotations
+
+import signal
+import sys
+import time
+
+import numpy as np
+
+from ..config import ConfigError, check_point_free, load_map
+from ..link import LinkError, open_link
+from ..mission.controller import Controller
+from ..mission.fly import resolve_inputs
+from ..mission.runner import Mission, MissionConfig
+from .control import ControlError, ControlServer, default_address
+
+RECONNECT_S = 1.0
+LINK_TIMEOUT_S = 3.0
+
+
+class Daemon:
+    def __init__(self, a, log):
+        self.a, self.log = a, log
+        if a.map is None:
+            raise ConfigError("command line", "--map", "the daemon needs --map FILE")
+        self.inp = resolve_inputs(a, need_goal=False)
+        self.link = None
+        self.mission: Mission | None = None
+        self.ctl: Controller | None = None
+        self.stop_reason: str | None = None
+        self.reload_requested = False
+
+    # -- link supervision --------------------------------------------------------------------
+    def ensure_link(self) -> bool:
+        if self.link is not None:
+            return True
+        try:
+            link = open_link(self.a.connect, self.a.backend)
+            link.wait_heartbeat(RECONNECT_S)
+        except LinkError as exc:
+            if "link" in locals():
+                link.close()
+            self.log("link_waiting", error=str(exc))
+            return False
+        link.request_streams()
+        self.link = link
+        self.log("link_up", sysid=link.target_sysid, compid=link.target_compid, mode=link.state.mode)
+        return True
+
+    def drop_link(self, why: str) -> None:
+        self.log("link_down", reason=why)
+        if self.link is not None:
+            self.link.close()
+        self.link, self.mission = None, None
+
+    # -- commands ----------------------------------------------------------------------------
+    def handle(self, req: dict) -> dict:
+        cmd = req["cmd"]
+        if cmd == "status":
+            return {"ok": True, "status": self.status()}
+        if cmd == "reload_map":
+            return self.reload_map()
+        if cmd == "hold":
+            if self.mission is not None and not self.mission.done:
+                self.mission.hold("hold requested over the control socket")
+            elif self.link is not None and self.link.state.armed:
+                self.link.set_mode("AUTO.LOITER")
+            self.log("hold")
+            return {"ok": True}
+        if cmd == "goto":
+            return self.goto(req.get("goal"))
+        return {"ok": False, "error": f"unknown cmd {cmd!r} (goto, hold, status, reload_map)"}
+
+    def goto(self, goal) -> dict:
+        try:
+            goal_map = np.array(goal, float).reshape(3)
+        except (TypeError, ValueError):
+            return {"ok": False, "error": "goal must be [x, y, z] numbers (map frame)"}
+        if not np.all(np.isfinite(goal_map)):
+            return {"ok": False, "error": "goal must be finite"}
+        m = self.inp.obstacle_map
+        try:
+            check_point_free(m, goal_map, m.path, "goal", margin=float(self.inp.vehicle.radius_m))
+        except ConfigError as exc:
+            return {"ok": False, "error": str(exc)}
+        if self.link is None:
+            return {"ok": False, "error": "no link to the autopilot (reconnecting)"}
+        goal_ned = m.from_map_frame(goal_map)
+        if self.mission is not None and not self.mission.done:
+            self.mission.set_goal(goal_ned)
+        else:
+            self.start_mission(goal_ned)
+        return {"ok": True, "goal": [float(x) for x in goal_map]}
+
+    def start_mission(self, goal_ned) -> None:
+        a, inp = self.a, self.inp
+        if self.ctl is None:
+            self.ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust)
+        start_ned = inp.obstacle_map.from_map_frame(np.array(a.start, float)) if a.start else None
+        cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=a.lockstep,
+                            hold_at_goal=True, pos_tol_m=a.pos_tol, vel_tol_mps=a.vel_tol,
+                            clearance_margin_m=a.clearance_margin)
+        self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, log=self.log)
+        self.log("mission_start", goal=[round(float(x), 3) for x in inp.obstacle_map.to_map_frame(goal_ned)])
+
+    def reload_map(self) -> dict:
+        self.reload_requested = False
+        try:
+            m = load_map(self.inp.map_path)
+        except ConfigError as exc:
+            self.log("map_reload_failed", error=str(exc))
+            return {"ok": False, "error": str(exc)}
+        self.inp.obstacle_map = m
+        if self.ctl is not None:
+            self.ctl.set_map(m)
+        if self.mission is not None:
+            self.mission.map = m
+        self.log("map_reloaded", path=m.path, obstacles=m.n_obstacles)
+        return {"ok": True, "obstacles": m.n_obstacles}
+
+    def status(self) -> dict:
+        base = {"link": self.link is not None, "map": self.inp.map_path}
+        if self.mission is not None:
+            base.update(self.mission.status())
+        elif self.link is not None:
+            s = self.link.state
+            base.update({"phase": "idle", "mode": s.mode, "armed": s.armed})
+        else:
+            base.update({"phase": "no_link"})
+        return base
+
+    # -- loop --------------------------------------------------------------------------------
+    def step(self, server: ControlServer) -> None:
+        while not server.requests.empty():
+            req, reply_q = server.requests.get_nowait()
+            reply_q.put(self.handle(req))
+        if self.reload_requested:
+            self.reload_map()
+        if not self.ensure_link():
+            time.sleep(0.2)
+            return
+        m = self.mission
+        if m is not None and not m.done:
+            m.tick()
+            if m.done:
+                self.log("mission_end", outcome=m.report.outcome.value, reason=m.report.reason)
+                if m.report.outcome.value in ("link_lost",):
+                    self.drop_link(m.report.reason)
+            return
+        self.link.send_heartbeat_if_due()
+        self.link.poll(0.02)
+        if time.monotonic() - self.link.state.t_heartbeat_wall > LINK_TIMEOUT_S:
+            self.drop_link(f"no heartbeat for {LINK_TIMEOUT_S:g} s")
+
+    def shutdown(self) -> None:
+        """SIGTERM: Hold over MAVLink (if we command or the vehicle is armed), then exit."""
+        m = self.mission
+        if m is not None and not m.done:
+            m.interrupt(self.stop_reason or "SIGTERM")
+            t_end = time.monotonic() + 10.0
+            while not m.done and time.monotonic() < t_end:
+                m.tick()
+        elif self.link is not None and self.link.state.armed:
+            self.link.set_mode("AUTO.LOITER")
+        self.log("exit", reason=self.stop_reason)
+        if self.link is not None:
+            self.link.close()
+
+
+def run_daemon(a, log) -> int:
+    try:
+        d = Daemon(a, log)
+        server = ControlServer(a.control or default_address()).start()
+    except (ConfigError, ControlError, OSError) as exc:
+        print(f"offboard daemon: error: {exc}", file=sys.stderr)
+        return 2
+    log("ready", control=server.address, connect=a.connect, map=d.inp.map_path)
+    signal.signal(signal.SIGTERM, lambda *_: setattr(d, "stop_reason", "SIGTERM"))
+    signal.signal(signal.SIGINT, lambda *_: setattr(d, "stop_reason", "SIGINT"))
+    signal.signal(signal.SIGHUP, lambda *_: setattr(d, "reload_requested", True))
+    try:
+        while d.stop_reason is None:
+            d.step(server)
+        d.shutdown()
+    finally:
+        server.close()
+    return 0

@@ -1,0 +1,52 @@
+"""The vehicle's state as the companion last heard it, with receive times for staleness.
+
+Frames and units are those of MAVLink/PX4 (docs/CONTRACTS.md): NED, FRD, q_wxyz body->NED.
+`t_*_wall` are the companion's monotonic clock (s) when a message arrived; `t_*_vehicle` are the
+vehicle's own stamps (time_boot_ms, s): simulated time in lockstep.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+# MAV_LANDED_STATE
+LANDED_UNDEFINED, LANDED_ON_GROUND, LANDED_IN_AIR, LANDED_TAKEOFF, LANDED_LANDING = range(5)
+
+
+@dataclass(frozen=True)
+class VehicleState:
+    p_ned: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
+    v_ned: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
+    q_wxyz: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0, 0.0]))
+    omega_frd: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    landed_state: int = LANDED_UNDEFINED
+    custom_mode: int = 0
+    mode: str = "UNKNOWN"
+    armed: bool = False
+    t_pos_wall: float = -np.inf
+    t_att_wall: float = -np.inf
+    t_heartbeat_wall: float = -np.inf
+    t_pos_vehicle: float = -np.inf
+    t_att_vehicle: float = -np.inf
+
+    @property
+    def has_position(self) -> bool:
+        return bool(np.isfinite(self.t_pos_wall) and np.all(np.isfinite(self.p_ned))
+                    and np.all(np.isfinite(self.v_ned)))
+
+    @property
+    def has_attitude(self) -> bool:
+        return bool(np.isfinite(self.t_att_wall) and np.all(np.isfinite(self.q_wxyz))
+                    and np.linalg.norm(self.q_wxyz) > 0.5)
+
+    def age_s(self, now_wall: float) -> float:
+        """Wall time since the older of position and attitude arrived (inf if never)."""
+        return float(now_wall - min(self.t_pos_wall, self.t_att_wall))
+
+    def t_vehicle(self) -> float:
+        """Vehicle time of the state: the older of the two stamps."""
+        return float(min(self.t_pos_vehicle, self.t_att_vehicle))
+
+    def updated(self, **kw) -> "VehicleState":
+        return replace(self, **kw)

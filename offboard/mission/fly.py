@@ -1,0 +1,203 @@
+"""`offboard fly`: resolve the inputs, connect (or start the bundled simulator), fly, report."""
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..config import ConfigError, check_point_free, load_gains, load_map, load_scenario, load_vehicle
+from ..link import LinkError, open_link
+from .controller import Controller
+from .outcome import Outcome, exit_code
+from .recorder import Recorder, write_json_atomic
+from .runner import Mission, MissionConfig
+from .simproc import SimError, SimProcess
+
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+DEFAULT_VEHICLE = "px4_sih_quadx"
+DEFAULT_GAINS = {"px4_sih_quadx": "sih_rate.yaml", "paper_quadrotor": "forest_rate.yaml",
+                 "nanosat": "debris_rate.yaml"}
+
+
+def vehicle_path(name_or_file: str) -> str:
+    p = Path(name_or_file)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        return str(p)
+    return str(CONFIGS / "vehicles" / f"{name_or_file}.yaml")
+
+
+@dataclass
+class FlyInputs:
+    map_path: str
+    obstacle_map: object
+    vehicle_path: str
+    vehicle: object
+    gains_path: str
+    gains: object
+    start_map: np.ndarray | None
+    goal_map: np.ndarray
+    t_max_s: float
+    pos_tol_m: float
+    vel_tol_mps: float
+
+
+def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
+    """Scenario first, flags override. Raises ConfigError naming the file/flag and field."""
+    sc = load_scenario(a.scenario) if getattr(a, "scenario", None) else None
+    map_path = a.map or (sc.map_path if sc else None)
+    if map_path is None:
+        raise ConfigError("command line", "--map", "a map is required (--map FILE or --scenario FILE)")
+    m = load_map(map_path)
+    vpath = vehicle_path(a.vehicle) if a.vehicle else (
+        sc.fly.vehicle_path if sc and sc.fly else vehicle_path(DEFAULT_VEHICLE))
+    vehicle = load_vehicle(vpath)
+    if a.gains:
+        gpath = a.gains
+    elif sc and sc.fly and not a.vehicle:
+        gpath = sc.fly.gains_path
+    else:
+        gpath = str(CONFIGS / "gains" / DEFAULT_GAINS.get(vehicle.name, "sih_rate.yaml"))
+    gains = load_gains(gpath)
+    goal = np.array(a.goal, float) if getattr(a, "goal", None) else (sc.goal_map if sc else None)
+    if goal is None and need_goal:
+        raise ConfigError("command line", "--goal", "a goal is required (--goal X Y Z or --scenario FILE)")
+    start = np.array(a.start, float) if a.start else (sc.start_map if sc else None)
+    for name, p in (("--goal", goal), ("--start", start)):
+        if p is not None:
+            if not np.all(np.isfinite(p)):
+                raise ConfigError("command line", name, f"{list(p)} is not a finite point")
+            check_point_free(m, p, map_path, name, margin=float(vehicle.radius_m))
+    t_max = a.t_max if getattr(a, "t_max", None) else (sc.fly.t_max_s if sc and sc.fly else 90.0)
+    return FlyInputs(map_path, m, vpath, vehicle, gpath, gains, start, goal, t_max,
+                     a.pos_tol, a.vel_tol)
+
+
+def _status_line(mission, t0_wall: float, n0: list) -> None:
+    now = time.monotonic()
+    if now - n0[1] < 0.25:
+        return
+    s, r = mission.link.state, mission.report
+    rate = (r.setpoints_sent - n0[0]) / max(1e-6, now - n0[1])
+    n0[0], n0[1] = r.setpoints_sent, now
+    dist = float(np.linalg.norm(s.p_ned - mission.goal_ned)) if s.has_position else float("nan")
+    clr = float(mission.map.clearance_ned(s.p_ned)) if s.has_position else float("nan")
+    V = mission.recorder.rows[-1][11] if mission.recorder and mission.recorder.rows else float("nan")
+    sys.stderr.write(f"\r{s.mode:<12} {mission.phase:<16} dist {dist:6.2f} m  clearance {clr:5.2f} m  "
+                     f"V1 {V:8.2f}  {rate:5.0f} Hz  t {now - t0_wall:5.1f} s ")
+    sys.stderr.flush()
+
+
+def run_fly(a, log) -> int:
+    try:
+        inp = resolve_inputs(a)
+    except ConfigError as exc:
+        print(f"offboard fly: error: {exc}", file=sys.stderr)
+        return exit_code(Outcome.CONFIG_ERROR)
+    frame = inp.obstacle_map.frame
+    goal_ned = inp.obstacle_map.from_map_frame(inp.goal_map)
+    start_ned = inp.obstacle_map.from_map_frame(inp.start_map) if inp.start_map is not None else None
+    bundled = a.connect is None
+    lockstep = (not a.realtime) if bundled else a.lockstep
+    if a.backend == "mavsdk" and lockstep:
+        print("offboard fly: error: --backend mavsdk cannot run in lockstep (MAVSDK stamps "
+              "setpoints with its own clock and re-sends at 20 Hz); add --realtime", file=sys.stderr)
+        return exit_code(Outcome.CONFIG_ERROR)
+    if bundled and inp.start_map is None:
+        print("offboard fly: error: --start X Y Z is required with the bundled simulator", file=sys.stderr)
+        return exit_code(Outcome.CONFIG_ERROR)
+    sim = link = None
+    summary: dict = {}
+    report = None
+    t0 = time.monotonic()
+    try:
+        if bundled:
+            from .simproc import free_udp_port
+            port = free_udp_port()
+            url = f"udpin://127.0.0.1:{port}"
+            sim = SimProcess(api_port=port, map_path=inp.map_path, vehicle=inp.vehicle_path,
+                             start_map=inp.start_map, lockstep=lockstep, airborne=a.airborne,
+                             truth_log=a.sim_truth_log, params=a.sim_param or [])
+            link = open_link(url, a.backend)
+            sim.start()
+        else:
+            link = open_link(a.connect, a.backend)
+        link.wait_heartbeat(a.connect_timeout)
+        link.request_streams()
+        ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust)
+        cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=lockstep,
+                            t_max_s=inp.t_max_s, land=a.land, pos_tol_m=inp.pos_tol_m,
+                            vel_tol_mps=inp.vel_tol_mps, clearance_margin_m=a.clearance_margin)
+        rec = Recorder(frame) if (a.log or a.plot) else None
+        mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
+        _install_signals(mission)
+        n0 = [0, time.monotonic()]
+        on_tick = (lambda ms: _status_line(ms, t0, n0)) if sys.stderr.isatty() and not a.quiet else None
+        t_stream = time.monotonic()
+        report = mission.run(on_tick=on_tick)
+        wall = time.monotonic() - t_stream
+        if on_tick:
+            sys.stderr.write("\n")
+        summary = _summary(report, inp, a, lockstep, wall, link)
+        if rec is not None and a.log:
+            rec.write(a.log)
+        if rec is not None and a.plot:
+            from .plot import write_plots
+            write_plots(rec, inp.obstacle_map, a.plot)
+    except (LinkError, SimError) as exc:
+        print(f"offboard fly: error: {exc}", file=sys.stderr)
+        summary = {"outcome": (Outcome.SIM_FAILED if isinstance(exc, SimError) else Outcome.CONNECT_FAILED).value,
+                   "reason": str(exc), "reached": False, "time_to_goal": None, "min_clearance": None,
+                   "collisions": None, "setpoints_sent": 0}
+    finally:
+        if link is not None:
+            link.close()
+        if sim is not None:
+            simsum = sim.stop()
+            if summary:
+                summary["sim"] = simsum
+                summary["collisions"] = _collisions(simsum)
+    if a.summary:
+        write_json_atomic(a.summary, summary)
+    if not a.quiet:
+        print(json.dumps({k: summary.get(k) for k in (
+            "outcome", "reason", "reached", "time_to_goal", "min_clearance", "final_error_m",
+            "collisions", "setpoints_sent", "setpoint_rate_hz")}))
+    return exit_code(Outcome(summary["outcome"]))
+
+
+def _collisions(simsum):
+    if not isinstance(simsum, dict):
+        return None
+    c = simsum.get("collisions")
+    if isinstance(c, list):
+        return len(c)
+    return c
+
+
+def _summary(r, inp, a, lockstep: bool, wall_s: float, link) -> dict:
+    fin = lambda x: None if x is None or not np.isfinite(x) else round(float(x), 4)  # noqa: E731
+    return {
+        "outcome": r.outcome.value, "reason": r.reason, "exit_code": exit_code(r.outcome),
+        "reached": r.reached, "time_to_goal": r.time_to_goal, "min_clearance": fin(r.min_clearance),
+        "final_error_m": fin(r.final_error_m), "collisions": None, "setpoints_sent": r.setpoints_sent,
+        "setpoint_rate_hz": round(r.setpoints_sent / wall_s, 1) if wall_s > 0 else None,
+        "wall_s": round(wall_s, 2), "rate_hz": a.rate, "lockstep": lockstep, "backend": a.backend,
+        "goal_map": [float(x) for x in inp.goal_map], "map": inp.map_path, "vehicle": inp.vehicle_path,
+        "gains": inp.gains_path, "hover_thrust_believed": a.hover_thrust or float(inp.vehicle.hover_thrust),
+        "V1_start": fin(r.V1_start), "hold_confirmed": r.hold_confirmed,
+        "thrust_sent": [fin(r.thrust_min_sent), fin(r.thrust_max_sent)],
+        "max_rate_sent_radps": fin(r.max_rate_sent), "rate_saturated_ticks": r.rate_saturated_ticks,
+        "events": [e[1] for e in getattr(link, "events", [])][-20:],
+    }
+
+
+def _install_signals(mission) -> None:
+    def handler(signum, _frame):
+        mission.interrupt(signal.Signals(signum).name)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, handler)

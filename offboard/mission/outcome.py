@@ -1,0 +1,33 @@
+"""Mission outcomes and the CLI exit codes they map to (docs/COMPANION.md, "Exit codes")."""
+from __future__ import annotations
+
+from enum import Enum
+
+
+class Outcome(str, Enum):
+    REACHED = "reached"                  # goal reached; vehicle left holding (PX4 Hold)
+    LANDED = "landed"                    # goal reached, then landed as asked
+    HELD = "held"                        # daemon: Hold asked by its operator
+    CONFIG_ERROR = "config_error"        # bad input: file, field, goal inside an obstacle...
+    CONNECT_FAILED = "connect_failed"    # no autopilot heartbeat / no local position in time
+    REFUSED = "refused"                  # PX4 refused OFFBOARD or the arm
+    CLEARANCE = "clearance_below_margin"
+    STALE = "stale_telemetry"            # streaming stopped: PX4's own failsafe takes over
+    PILOT_OVERRIDE = "pilot_override"    # the mode left OFFBOARD: commanding stopped at once
+    LINK_LOST = "link_lost"              # no heartbeat either
+    TIMEOUT = "timeout"
+    LAW_FAULT = "law_fault"              # the law refused the state (inside an obstacle, non-finite)
+    INTERRUPTED = "interrupted"          # SIGINT/SIGTERM: Hold requested, then exit
+    SIM_FAILED = "sim_failed"            # the bundled simulator did not start
+
+
+EXIT_CODES = {
+    Outcome.REACHED: 0, Outcome.LANDED: 0, Outcome.HELD: 0, Outcome.CONFIG_ERROR: 2, Outcome.CONNECT_FAILED: 3,
+    Outcome.REFUSED: 4, Outcome.CLEARANCE: 5, Outcome.STALE: 6, Outcome.PILOT_OVERRIDE: 7,
+    Outcome.LINK_LOST: 8, Outcome.TIMEOUT: 9, Outcome.LAW_FAULT: 10, Outcome.SIM_FAILED: 11,
+    Outcome.INTERRUPTED: 130,
+}
+
+
+def exit_code(outcome: Outcome) -> int:
+    return EXIT_CODES[outcome]

@@ -1,0 +1,60 @@
+"""Per-tick flight log (CSV, map frame) written atomically at the end, never half-written.
+
+Columns: those of `offboard reproduce` (t,px,py,pz,vx,vy,vz,u,tau_x,tau_y,tau_z,V2,Vdot2,clearance)
+then V1,Vdot1, the setpoint sent (wx_sp,wy_sp,wz_sp rad/s FRD, thrust_sp 0..1), sent (0/1), phase,
+mode. The rate-level law commands no torque: tau_* are 0; V2/Vdot2 carry V1/Vdot1 (COMPANION.md).
+"""
+from __future__ import annotations
+
+import csv
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..frames import ned_to_map
+
+COLUMNS = ["t", "px", "py", "pz", "vx", "vy", "vz", "u", "tau_x", "tau_y", "tau_z", "V2", "Vdot2",
+           "clearance", "V1", "Vdot1", "wx_sp", "wy_sp", "wz_sp", "thrust_sp", "sent", "phase", "mode"]
+
+
+class Recorder:
+    def __init__(self, map_frame: str):
+        self.frame = map_frame
+        self.rows: list[list] = []
+
+    def add(self, t, p_ned, v_ned, u_n, V1, Vdot1, clearance, sp, sent: bool, phase: str, mode: str):
+        p = ned_to_map(np.asarray(p_ned, float), self.frame)
+        v = ned_to_map(np.asarray(v_ned, float), self.frame)
+        w = sp.omega_frd
+        self.rows.append([t, *p, *v, u_n, 0.0, 0.0, 0.0, V1, Vdot1, clearance, V1, Vdot1,
+                          w[0], w[1], w[2], sp.thrust, int(sent), phase, mode])
+
+    def write(self, path: str | Path) -> None:
+        path = Path(path)
+        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", dir=str(path.parent or "."))
+        try:
+            with os.fdopen(fd, "w", newline="") as fh:
+                w = csv.writer(fh)
+                w.writerow(COLUMNS)
+                for r in self.rows:
+                    w.writerow([f"{x:.6g}" if isinstance(x, float) else x for x in r])
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+
+def write_json_atomic(path: str | Path, doc: dict) -> None:
+    import json
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", dir=str(path.parent or "."))
+    try:
+        with os.fdopen(fd, "w") as fh:
+            json.dump(doc, fh, indent=2, sort_keys=True)
+            fh.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

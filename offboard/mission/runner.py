@@ -1,0 +1,384 @@
+"""The mission state machine: stream, OFFBOARD, arm, climb, fly, hold or land, report.
+
+One loop, one tick per control period. Each tick: wait for the period (lockstep: for the step),
+check the abort conditions, advance the phase, then compute and send one setpoint if the phase
+streams. PX4 conventions (../shared/px4_reference/README.md): a mode counts only when the
+HEARTBEAT shows it (DO_SET_MODE is ACKed twice); refusals come as COMMAND_ACK results.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..control import ControlLawError
+from .clock import LockstepClock, LockstepStall, RealtimeClock
+from .controller import Controller
+from .outcome import Outcome
+
+MAV_CMD_DO_SET_MODE, MAV_CMD_COMPONENT_ARM_DISARM = 176, 400
+ACK_ACCEPTED, ACK_IN_PROGRESS = 0, 5
+LANDED_ON_GROUND = 1
+
+# Phases; STREAMING_PHASES send a setpoint every tick.
+WAIT_POSITION, PRESTREAM, REQUEST_OFFBOARD, ARMING, CLIMB, FLY, AT_GOAL, EXIT_HOLD, LANDING, \
+    IDLE, DONE = ("wait_position", "prestream", "request_offboard", "arming", "climb", "fly",
+                  "at_goal", "exit_hold", "landing", "idle", "done")
+LAW_PHASES = {PRESTREAM, REQUEST_OFFBOARD, ARMING, CLIMB, FLY, AT_GOAL}
+
+
+@dataclass
+class MissionConfig:
+    goal_ned: np.ndarray
+    start_ned: np.ndarray | None = None     # climb target when the vehicle starts on the ground
+    rate_hz: float = 100.0
+    lockstep: bool = False
+    t_max_s: float = 90.0                    # mission time from the first OFFBOARD request
+    land: bool = False
+    hold_at_goal: bool = False               # daemon: stay in OFFBOARD at the goal
+    pos_tol_m: float = 0.2
+    vel_tol_mps: float = 0.2
+    climb_tol_m: float = 0.3
+    clearance_margin_m: float | None = None  # default: the vehicle's radius_m
+    stale_s: float = 0.5
+    prestream_s: float = 1.0
+    mode_timeout_s: float = 3.0              # heartbeats come at 1 Hz
+    land_timeout_s: float = 60.0
+    takeoff_alt_m: float = 2.0               # climb height when no start point is given
+
+
+@dataclass
+class Report:
+    outcome: Outcome | None = None
+    reason: str = ""
+    reached: bool = False
+    time_to_goal: float | None = None
+    min_clearance: float = float("inf")
+    final_error_m: float | None = None
+    setpoints_sent: int = 0
+    resends: int = 0
+    rate_saturated_ticks: int = 0
+    thrust_min_sent: float = float("inf")
+    thrust_max_sent: float = float("-inf")
+    max_rate_sent: float = 0.0
+    V1_start: float | None = None
+    hold_confirmed: bool | None = None
+    events: list = field(default_factory=list)
+
+
+class Mission:
+    def __init__(self, link, controller: Controller, cfg: MissionConfig, obstacle_map,
+                 recorder=None, log=None):
+        self.link, self.ctl, self.cfg, self.map = link, controller, cfg, obstacle_map
+        self.recorder, self.log = recorder, (log or (lambda event, **kw: None))
+        self.clock = (LockstepClock(link, cfg.rate_hz) if cfg.lockstep
+                      else RealtimeClock(link, cfg.rate_hz))
+        self.margin = (cfg.clearance_margin_m if cfg.clearance_margin_m is not None
+                       else float(controller.vehicle.radius_m))
+        self.report = Report()
+        self.phase = WAIT_POSITION
+        self.goal_ned = np.asarray(cfg.goal_ned, float)
+        self.target_ned = self.goal_ned
+        self._phase_t = 0.0
+        self._phase_wall = time.monotonic()
+        self._t_fly = None
+        self._t_first_offboard = None
+        self._offboard_confirmed = False
+        self._hold_requested = False
+        self._pending_outcome: tuple[Outcome, str] | None = None
+        self._last_tick = None
+        self._neutral = False
+        self._needs_climb = False
+        self._interrupt: str | None = None
+
+    # -- helpers -----------------------------------------------------------------------------
+    def _enter(self, phase: str) -> None:
+        self.log("phase", phase=phase, frm=self.phase, t=round(self.clock.now(), 3))
+        self.phase, self._phase_t, self._phase_wall = phase, self.clock.now(), time.monotonic()
+
+    def _in_phase_s(self) -> float:
+        return self.clock.now() - self._phase_t
+
+    def _phase_wall_s(self) -> float:
+        return time.monotonic() - self._phase_wall
+
+    def _acks_since(self, command: int, t_wall: float):
+        return [a for a in self.link.acks if a.command == command and a.t_wall >= t_wall]
+
+    def _refusal(self, command: int) -> int | None:
+        for a in self._acks_since(command, self._phase_wall):
+            if a.result not in (ACK_ACCEPTED, ACK_IN_PROGRESS):
+                return a.result
+        return None
+
+    def _finish(self, outcome: Outcome, reason: str) -> None:
+        self.report.outcome, self.report.reason = outcome, reason
+        self.link.stop_streaming()
+        if hasattr(self.clock, "forget"):
+            self.clock.forget()
+        self.log("outcome", outcome=outcome.value, reason=reason, t=round(self.clock.now(), 3))
+        self.phase = DONE
+
+    def _abort_with_hold(self, outcome: Outcome, reason: str, neutral: bool = True) -> None:
+        """Ask PX4 for Hold while still streaming, then finish once the HEARTBEAT shows it."""
+        self.log("abort", outcome=outcome.value, reason=reason)
+        self._pending_outcome = (outcome, reason)
+        self._neutral = neutral
+        self._request_hold()
+
+    def _request_hold(self) -> None:
+        self._hold_requested = True
+        self.link.set_mode("AUTO.LOITER")
+        self._enter(EXIT_HOLD)
+
+    @property
+    def done(self) -> bool:
+        return self.phase == DONE
+
+    def set_goal(self, goal_ned) -> None:
+        """New goal (daemon). In flight it replaces the current one at the next tick."""
+        self.goal_ned = np.asarray(goal_ned, float)
+        if self.phase in (FLY, AT_GOAL):
+            self.target_ned = self.goal_ned
+            self._t_fly, self.report.reached = self.clock.now(), False
+            self._enter(FLY)
+        self.log("goal", goal_ned=[round(float(x), 3) for x in self.goal_ned])
+
+    def hold(self, reason: str = "hold requested") -> None:
+        """Operator's Hold (daemon): PX4 Hold while still streaming, then stop."""
+        if self.done or self.phase == EXIT_HOLD:
+            return
+        if self._offboard_confirmed:
+            self._abort_with_hold(Outcome.HELD, reason, neutral=False)
+        else:
+            self._finish(Outcome.HELD, reason + " (was not commanding)")
+
+    def status(self) -> dict:
+        s, r = self.link.state, self.report
+        pos = self.map.to_map_frame(s.p_ned) if s.has_position else None
+        return {"phase": self.phase, "mode": s.mode, "armed": s.armed,
+                "position": None if pos is None else [round(float(x), 3) for x in pos],
+                "goal": [round(float(x), 3) for x in self.map.to_map_frame(self.goal_ned)],
+                "distance_m": None if pos is None else round(float(np.linalg.norm(s.p_ned - self.goal_ned)), 3),
+                "clearance_m": None if pos is None else round(float(self.map.clearance_ned(s.p_ned)), 3),
+                "reached": r.reached, "time_to_goal": r.time_to_goal, "setpoints_sent": r.setpoints_sent,
+                "outcome": r.outcome.value if r.outcome else None, "reason": r.reason}
+
+    def interrupt(self, reason: str = "signal") -> None:
+        """SIGINT/SIGTERM (safe from a signal handler): handled at the next tick."""
+        self._interrupt = reason
+
+    def _handle_interrupt(self) -> None:
+        """Hold if we are commanding, then finish as INTERRUPTED."""
+        reason, self._interrupt = self._interrupt, None
+        if self.done:
+            return
+        if self._offboard_confirmed and self.phase != EXIT_HOLD:
+            self._abort_with_hold(Outcome.INTERRUPTED, reason, neutral=False)
+        elif self.phase != EXIT_HOLD:
+            self._finish(Outcome.INTERRUPTED, reason)
+
+    # -- the loop ----------------------------------------------------------------------------
+    def run(self, wall_limit_s: float | None = None, on_tick=None) -> Report:
+        limit = wall_limit_s if wall_limit_s is not None else self.cfg.t_max_s * 20 + 60
+        t_end = time.monotonic() + limit
+        while not self.done:
+            self.tick()
+            if on_tick is not None:
+                on_tick(self)
+            if time.monotonic() > t_end and not self.done:
+                self._finish(Outcome.TIMEOUT, f"wall-clock limit {limit:g} s")
+        return self.report
+
+    def tick(self) -> None:
+        try:
+            self.clock.wait_next()
+        except LockstepStall as exc:
+            self._stop_and_classify(str(exc))
+            return
+        self.link.send_heartbeat_if_due()
+        if self._interrupt is not None:
+            self._handle_interrupt()
+            if self.done:
+                return
+        s, now_wall = self.link.state, time.monotonic()
+        if self._check_aborts(s, now_wall):
+            return
+        self._advance(s)
+        if self.done:
+            return
+        self._stream(s)
+
+    def _stop_and_classify(self, why: str) -> None:
+        """Telemetry stopped: stop streaming at once (PX4's failsafe takes over), then tell
+        a stale stream (heartbeats still coming) from a lost link."""
+        self.link.stop_streaming()
+        if hasattr(self.clock, "forget"):
+            self.clock.forget()
+        t_hb0 = self.link.state.t_heartbeat_wall
+        deadline = time.monotonic() + 2.5
+        while time.monotonic() < deadline and self.link.state.t_heartbeat_wall == t_hb0:
+            self.link.poll(0.1)
+        alive = self.link.state.t_heartbeat_wall != t_hb0
+        self._finish(Outcome.STALE if alive else Outcome.LINK_LOST,
+                     why + ("; heartbeats continue" if alive else "; no heartbeat either"))
+
+    def _check_aborts(self, s, now_wall: float) -> bool:
+        if self.phase in (WAIT_POSITION, IDLE):
+            return False
+        if self._offboard_confirmed and not self._hold_requested and (
+                s.mode != "OFFBOARD" or (self.phase in (CLIMB, FLY, AT_GOAL) and not s.armed)):
+            self._offboard_confirmed = False
+            self._finish(Outcome.PILOT_OVERRIDE,
+                         f"mode {s.mode}{'' if s.armed else ', disarmed'}: stopped commanding")
+            return True
+        if not self.clock.lockstep and s.age_s(now_wall) > self.cfg.stale_s:
+            self._stop_and_classify(f"telemetry {s.age_s(now_wall):.2f} s old")
+            return True
+        if self._t_first_offboard is not None and self.phase not in (EXIT_HOLD, LANDING) and \
+                self.clock.now() - self._t_first_offboard > self.cfg.t_max_s and not self.cfg.hold_at_goal:
+            self._abort_with_hold(Outcome.TIMEOUT, f"goal not reached within {self.cfg.t_max_s:g} s")
+        return False
+
+    # -- phases ------------------------------------------------------------------------------
+    def _advance(self, s) -> None:
+        cfg = self.cfg
+        if self.phase == WAIT_POSITION:
+            if s.has_position and s.has_attitude:
+                self._choose_target(s)
+                self._enter(PRESTREAM)
+            elif self._phase_wall_s() > 10.0:
+                self._finish(Outcome.CONNECT_FAILED, "no local position/attitude within 10 s")
+        elif self.phase == PRESTREAM:
+            if self._in_phase_s() >= cfg.prestream_s:
+                self.link.set_mode("OFFBOARD")
+                self._t_first_offboard = self.clock.now()
+                self._enter(REQUEST_OFFBOARD)
+        elif self.phase == REQUEST_OFFBOARD:
+            refused = self._refusal(MAV_CMD_DO_SET_MODE)
+            if refused is not None:
+                self._finish(Outcome.REFUSED, f"OFFBOARD refused (MAV_RESULT {refused})")
+            elif s.mode == "OFFBOARD" and s.t_heartbeat_wall >= self._phase_wall:
+                self._offboard_confirmed = True
+                self.log("offboard_confirmed", armed=s.armed)
+                if s.armed:
+                    self._enter(CLIMB if self._needs_climb else FLY)
+                else:
+                    self.link.arm(True)
+                    self._enter(ARMING)
+            elif self._in_phase_s() > cfg.mode_timeout_s or self._phase_wall_s() > 3 * cfg.mode_timeout_s:
+                self._finish(Outcome.REFUSED, f"OFFBOARD not shown by HEARTBEAT after {cfg.mode_timeout_s:g} s")
+        elif self.phase == ARMING:
+            refused = self._refusal(MAV_CMD_COMPONENT_ARM_DISARM)
+            if refused is not None:
+                self._abort_with_hold(Outcome.REFUSED, f"arm refused (MAV_RESULT {refused})")
+            elif s.armed:
+                self.log("armed")
+                self._enter(CLIMB if self._needs_climb else FLY)
+            elif self._in_phase_s() > cfg.mode_timeout_s or self._phase_wall_s() > 3 * cfg.mode_timeout_s:
+                self._finish(Outcome.REFUSED, "arm not shown by HEARTBEAT")
+        elif self.phase == CLIMB:
+            if np.linalg.norm(s.p_ned - self.target_ned) < cfg.climb_tol_m and \
+                    np.linalg.norm(s.v_ned) < cfg.climb_tol_m:
+                self.target_ned = self.goal_ned
+                self._t_fly = self.clock.now()
+                self._enter(FLY)
+        elif self.phase == FLY:
+            if self._t_fly is None:
+                self._t_fly = self.clock.now()
+            self.target_ned = self.goal_ned
+            if np.linalg.norm(s.p_ned - self.goal_ned) < cfg.pos_tol_m and \
+                    np.linalg.norm(s.v_ned) < cfg.vel_tol_mps:
+                self.report.reached = True
+                self.report.time_to_goal = round(self.clock.now() - self._t_fly, 3)
+                self.log("reached", time_to_goal=self.report.time_to_goal)
+                if cfg.hold_at_goal:
+                    self._enter(AT_GOAL)
+                elif cfg.land:
+                    self._hold_requested = True
+                    self.link.set_mode("AUTO.LAND")
+                    self._pending_outcome = (Outcome.LANDED, "landed at the goal")
+                    self._enter(LANDING)
+                else:
+                    self._pending_outcome = (Outcome.REACHED, "holding at the goal (PX4 Hold)")
+                    self._neutral = False
+                    self._request_hold()
+        elif self.phase == EXIT_HOLD:
+            if s.mode != "OFFBOARD" and s.t_heartbeat_wall >= self._phase_wall:
+                self.report.hold_confirmed = s.mode == "AUTO.LOITER"
+                self._finish(*self._pending_outcome)
+            elif self._in_phase_s() > cfg.mode_timeout_s or self._phase_wall_s() > 3 * cfg.mode_timeout_s:
+                self.report.hold_confirmed = False
+                self._finish(*self._pending_outcome)
+        elif self.phase == LANDING:
+            if (s.landed_state == LANDED_ON_GROUND and not s.armed) or \
+                    self._in_phase_s() > cfg.land_timeout_s or self._phase_wall_s() > 3 * cfg.land_timeout_s:
+                landed = s.landed_state == LANDED_ON_GROUND
+                self._finish(Outcome.LANDED if landed else Outcome.TIMEOUT,
+                             "landed" if landed else "landing not finished in time")
+
+    def _choose_target(self, s) -> None:
+        on_ground = (not s.armed) or s.landed_state == LANDED_ON_GROUND
+        self._needs_climb = on_ground
+        if on_ground:
+            if self.cfg.start_ned is not None:
+                self.target_ned = np.asarray(self.cfg.start_ned, float)
+            else:
+                self.target_ned = s.p_ned + np.array([0.0, 0.0, -self.cfg.takeoff_alt_m])
+        else:
+            self.target_ned = self.goal_ned
+        self.ctl.reset_thrust()
+        self.log("target", climb=on_ground, target_ned=[round(float(x), 3) for x in self.target_ned])
+
+    # -- streaming ---------------------------------------------------------------------------
+    def _what_to_send(self, s) -> str:
+        """'law', 'neutral' or 'none'. Outside OFFBOARD, lockstep still ticks the clock."""
+        if self.phase in LAW_PHASES:
+            return "law" if (s.has_position and s.has_attitude) else "neutral"
+        if self.phase in (EXIT_HOLD, LANDING) and s.mode == "OFFBOARD":
+            return "neutral" if self._neutral else "law"
+        return "neutral" if self.clock.lockstep else "none"
+
+    def _stream(self, s) -> None:
+        what = self._what_to_send(s)
+        if what == "none":
+            return
+        clearance = float(self.map.clearance_ned(s.p_ned)) if s.has_position else float("inf")
+        V1 = Vdot1 = float("nan")
+        if what == "law":
+            flying = self._offboard_confirmed and s.armed and self.phase in (CLIMB, FLY, AT_GOAL)
+            try:
+                tick = self.ctl.step(s.p_ned, s.v_ned, s.q_wxyz, self.target_ned, self.clock.dt, flying)
+            except ControlLawError as exc:
+                if self._offboard_confirmed:
+                    self._abort_with_hold(Outcome.LAW_FAULT, f"control law: {exc}")
+                else:
+                    self._finish(Outcome.LAW_FAULT, f"control law: {exc}")
+                sp = self.ctl.mapper.neutral()
+            else:
+                sp, V1, Vdot1 = tick.setpoint, tick.cmd.V1, tick.cmd.Vdot1
+                if sp.sanitized:
+                    self._abort_with_hold(Outcome.LAW_FAULT, "non-finite setpoint replaced")
+                if self.report.V1_start is None and self.phase in (CLIMB, FLY):
+                    self.report.V1_start = V1
+        else:
+            sp = self.ctl.mapper.neutral()
+        if self.phase in (CLIMB, FLY, AT_GOAL):
+            if clearance < self.report.min_clearance:
+                self.report.min_clearance = clearance
+            if clearance < self.margin and not self._hold_requested:
+                self._abort_with_hold(Outcome.CLEARANCE, f"clearance {clearance:.2f} m < margin {self.margin:.2f} m")
+            if self.phase == FLY or self.phase == AT_GOAL:
+                self.report.final_error_m = float(np.linalg.norm(s.p_ned - self.goal_ned))
+        if self.done:
+            return
+        self.clock.send(sp)
+        r = self.report
+        r.setpoints_sent += 1
+        r.rate_saturated_ticks += int(sp.rate_saturated)
+        r.thrust_min_sent, r.thrust_max_sent = min(r.thrust_min_sent, sp.thrust), max(r.thrust_max_sent, sp.thrust)
+        r.max_rate_sent = max(r.max_rate_sent, float(np.max(np.abs(sp.omega_frd))))
+        if self.recorder is not None and s.has_position:
+            self.recorder.add(self.clock.now(), s.p_ned, s.v_ned, self.ctl.u_n, V1, Vdot1, clearance,
+                              sp, True, self.phase, s.mode)
