@@ -16,3 +16,15 @@ thrust_max: 1.0
 linear_drag_nspm: 0.0
 rate_max_radps: [0.5, 0.5, 0.5]    # reaction-wheel slew limit
 radius_m: 0.2                      # half the long dimension, rounded up
+
+# Owned by the simulator (sim/profile.py documents every key). Free-floating: no gravity, no
+# ground, no drag; arming needs no 'landed' logic. Rate setpoints drive the reaction wheels.
+sim:
+  model: satellite
+  physics_dt_s: 0.004
+  torque_max_nm: [0.005, 0.005, 0.005]   # reaction-wheel torque limit per body axis
+  motor_tau_s: 0.02                      # wheel and valve response
+  rate_pid:                              # normalized torque (1 = torque_max_nm) per rad/s
+    roll:  {p: 10.0, i: 1.0, d: 0.0, ff: 0.0, int_lim: 0.5}
+    pitch: {p: 10.0, i: 1.0, d: 0.0, ff: 0.0, int_lim: 0.5}
+    yaw:   {p: 10.0, i: 1.0, d: 0.0, ff: 0.0, int_lim: 0.5}

@@ -12,3 +12,23 @@ thrust_max: 0.95
 linear_drag_nspm: 1.0              # SIH_KDV: the companion cancels it in the law (RATE_LOOP_NOTES)
 rate_max_radps: [3.84, 3.84, 3.49] # MC_ROLLRATE_MAX = MC_PITCHRATE_MAX 220 deg/s, MC_YAWRATE_MAX 200 deg/s
 radius_m: 0.25                     # SIH_L_ROLL 0.2 m arm + rotor
+
+# Owned by the simulator (sim/profile.py documents every key). SIH_* and MC_* defaults.
+sim:
+  model: quad_x
+  physics_dt_s: 0.004         # SIH runs at 250 Hz
+  rotor_thrust_max_n: 5.0     # SIH_T_MAX
+  rotor_torque_max_nm: 0.1    # SIH_Q_MAX
+  arm_length_m: 0.2           # SIH_L_ROLL / SIH_L_PITCH
+  motor_tau_s: 0.05           # SIH_T_TAU
+  drag_linear_nspm: 1.0       # SIH_KDV
+  drag_angular_nmsprad: 0.025 # SIH_KDW
+  mix_roll_pitch: 0.7071      # PX4 allocation: normalized roll/pitch torque 1 -> +-1/sqrt(2) per motor
+  mix_yaw: 1.0                # normalized yaw torque 1 -> +-1 per motor
+  gyro_cutoff_hz: 40.0        # IMU_GYRO_CUTOFF
+  dgyro_cutoff_hz: 30.0       # IMU_DGYRO_CUTOFF
+  land_detect_s: 3.0          # touchdown -> LANDED as recorded
+  rate_pid:                   # MC_*RATE_P/I/D, MC_*R_INT_LIM
+    roll:  {p: 0.15, i: 0.2, d: 0.003, ff: 0.0, int_lim: 0.3}
+    pitch: {p: 0.15, i: 0.2, d: 0.003, ff: 0.0, int_lim: 0.3}
+    yaw:   {p: 0.2,  i: 0.1, d: 0.0,   ff: 0.0, int_lim: 0.3}

@@ -1,0 +1,306 @@
+"""The simulator process: physics + commander + navigator + MAVLink links, on one clock.
+
+Real time: simulated time follows the wall clock. Lockstep (docs/CONTRACTS.md): simulated time
+advances only when a SET_ATTITUDE_TARGET arrives; HEARTBEAT keeps 1 Hz of wall time.
+"""
+from __future__ import annotations
+
+import json
+import math
+import select
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from offboard import frames, px4
+from offboard.config import ConfigError, check_point_free, load_map
+from sim import commander as cmdr
+from sim import telemetry
+from sim.commander import Commander
+from sim.navigator import Navigator, attitude_rates
+from sim.params import RATE_PID_NAMES, Params
+from sim.profile import AXES, load_profile
+from sim.setpoints import SetpointStats, decode
+from sim.transport import Link, mavlink2 as mv
+from sim.truthlog import TruthLog
+from sim.vehicle import VehicleModel
+from sim.world import World
+
+MAV_TYPE = {"quadrotor": 2, "satellite": 0}   # MAV_TYPE_QUADROTOR; GENERIC for a satellite
+MAX_LOCKSTEP_ADVANCE_S = 0.1
+
+
+@dataclass
+class SimConfig:
+    vehicle: str = "px4_sih_quadx"
+    map: str | None = None
+    start: tuple = (0.0, 0.0, 0.0)
+    airborne: bool = False
+    lockstep: bool = False
+    truth_log: str | None = None
+    host: str = "127.0.0.1"
+    api_port: int = 14540
+    api_listen: int = 14580
+    gcs_port: int = 14550
+    gcs_listen: int = 18570
+    params: list = field(default_factory=list)   # [(name, value)]
+
+
+class Simulator:
+    def __init__(self, cfg: SimConfig):
+        self.cfg = cfg
+        self.profile = load_profile(cfg.vehicle)
+        veh = self.profile.vehicle
+        self.map = load_map(cfg.map) if cfg.map else None
+        frame = self.map.frame if self.map else "ENU"
+        self.frame = frame
+        start_ned = frames.map_to_ned(np.array(cfg.start, float), frame)
+        mc = self.profile.is_multicopter
+        if mc and cfg.airborne and start_ned[2] >= 0.0:
+            raise ConfigError("--start", "Z", f"with --airborne the start must be above the ground "
+                              f"(NED z < 0), got {start_ned.tolist()} in NED")
+        p0 = start_ned.copy()
+        if mc and not cfg.airborne:
+            p0[2] = 0.0
+        if self.map is not None:
+            check_point_free(self.map, frames.ned_to_map(p0, frame), "--start", "X Y Z", veh.radius_m)
+        self.params = Params()
+        if veh.hover_thrust > 0:
+            self.params.set("MPC_THR_HOVER", float(np.clip(veh.hover_thrust, 0.1, 0.8)))
+        for axis, pid in zip(AXES, self.profile.pid):
+            for term in ("p", "i", "d"):
+                self.params.set(RATE_PID_NAMES[(axis, term)], getattr(pid, term))
+        for name, value in cfg.params:
+            self.params.set(name, value)
+        self.mav_type = MAV_TYPE[veh.mav_type]
+        self.rate_max = np.asarray(veh.rate_max_radps, float)
+        self.vehicle = VehicleModel(self.profile, p0)
+        self._apply_rate_gains()
+        self.commander = Commander(self.params, mc)
+        self.navigator = Navigator(self.params, veh.gravity_mps2, mc)
+        self.home_ned = np.array([p0[0], p0[1], 0.0]) if mc else p0.copy()
+        if not mc:
+            self.commander.landed_state = cmdr.IN_AIR
+        if mc and cfg.airborne:
+            c = self.commander
+            c.armed, c.took_off, c.landed_state = True, True, cmdr.IN_AIR
+            hover_u = veh.mass_kg * veh.gravity_mps2 / self.profile.true_max_thrust_n
+            self.vehicle.act[:] = hover_u
+            self.vehicle.act_cmd[:] = hover_u
+            self.vehicle.grounded = False
+        self.world = World(self.map, veh.radius_m)
+        self.dt = self.profile.physics_dt_s
+        self.n_steps = 0
+        self.t_sim = 0.0
+        self.setpoint = None
+        self.thrust_cmd = 0.0
+        self.rates_cmd = np.zeros(3)
+        self.stats = SetpointStats()
+        self.collisions = 0
+        self.clearance = float("inf")
+        self.collision_idx = -1
+        self.contact_s = 0.0
+        self.flight_s = 0.0
+        self.stop = False
+        self.last_reject_note = -1e9
+        self.log = TruthLog(cfg.truth_log)
+        self.links = {"api": Link("api", cfg.host, cfg.api_listen, cfg.api_port),
+                      "gcs": Link("gcs", cfg.host, cfg.gcs_listen, cfg.gcs_port)}
+        self.sched = {k: telemetry.Schedule(k) for k in self.links}
+        self.next_hb = 0.0
+        from sim.handlers import Handlers
+        self.handlers = Handlers(self)
+
+    # --- helpers ------------------------------------------------------------------------------
+    def _apply_rate_gains(self) -> None:
+        g = {term: [self.params[RATE_PID_NAMES[(a, term)]] for a in AXES] for term in ("p", "i", "d")}
+        self.vehicle.rates.set_gains(g["p"], g["i"], g["d"])
+
+    def param_changed(self, name: str) -> None:
+        if name.startswith("MC_") and "RATE_" in name and not name.endswith("MAX"):
+            self._apply_rate_gains()
+
+    def prearm_ok(self) -> bool:
+        c = self.commander
+        if c.crashed or c.mode in px4.RC_MODES:
+            return False
+        return c.mode != "OFFBOARD" or c.stream_live(self.t_sim)
+
+    def battery_pct(self) -> int:
+        return int(max(5, 100 - self.flight_s / 18.0))
+
+    def battery_mv(self) -> int:
+        return int(16800 - (100 - self.battery_pct()) * 24)
+
+    def statustext(self, severity: int, text: str) -> None:
+        self.log.event(f"statustext {text}")
+        msg = mv.MAVLink_statustext_message(severity, text[:50].encode(), 0, 0)
+        for link in self.links.values():
+            link.send(msg)
+
+    def send_heartbeat(self) -> None:
+        hb = telemetry.heartbeat(self)
+        for link in self.links.values():
+            link.send(hb)
+
+    def send_stream(self, link_name: str, name: str, addr=None) -> None:
+        self.links[link_name].send(telemetry.build(name, self), addr)
+
+    # --- one physics step -----------------------------------------------------------------------
+    def _control_input(self):
+        c = self.commander
+        if not c.armed or c.crashed:
+            return np.zeros(3), 0.0, False
+        if c.nav == "OFFBOARD":
+            sp = self.setpoint
+            if sp is None:
+                return np.zeros(3), 0.0, False
+            if sp.kind == "rates":
+                return sp.rates_frd, sp.thrust, False
+            R_sp = frames.quat_to_rot(sp.q_wxyz)
+            return attitude_rates(self.vehicle.state.R_ned_frd, R_sp, sp.rates_frd[2]), sp.thrust, False
+        return self.navigator.fly(c.nav, self.t_sim, self.dt, self.vehicle.state, self.home_ned,
+                                  c.landed_state)
+
+    def _land_detector(self) -> int:
+        c, v = self.commander, self.vehicle
+        if not self.profile.is_multicopter:
+            return cmdr.IN_AIR
+        if v.grounded:
+            if c.landed_state == cmdr.ON_GROUND:
+                hover = v.mass * v.g / self.profile.true_max_thrust_n
+                lifting = c.armed and self.thrust_cmd >= hover
+                return cmdr.IN_AIR if lifting else cmdr.ON_GROUND
+            self.contact_s += self.dt
+            if self.contact_s >= self.profile.land_detect_s or not c.armed:
+                return cmdr.ON_GROUND
+            return cmdr.LANDING if c.nav in ("AUTO.LAND", "descend", "AUTO.RTL") else cmdr.IN_AIR
+        self.contact_s = 0.0
+        if c.nav == "AUTO.TAKEOFF" and c.armed:
+            return cmdr.TAKEOFF
+        if c.nav in ("AUTO.LAND", "descend") and c.armed:
+            return cmdr.LANDING
+        return cmdr.IN_AIR
+
+    def step(self) -> None:
+        c = self.commander
+        rates, thrust, done = self._control_input()
+        self.rates_cmd, self.thrust_cmd = np.asarray(rates, float), float(thrust)
+        if not c.crashed:
+            self.vehicle.step(self.rates_cmd, self.thrust_cmd, c.armed, c.landed_state == cmdr.ON_GROUND)
+        self.n_steps += 1
+        self.t_sim = self.n_steps * self.dt
+        if c.armed:
+            self.flight_s += self.dt
+        if done and c.user_mode == "AUTO.TAKEOFF" and c.failsafe is None:
+            c.user_mode = "AUTO.LOITER"
+            self.statustext(6, "Takeoff complete, holding")
+        self._check_collision()
+        was_armed, mode_before = c.armed, c.mode
+        c.update(self.t_sim, self._land_detector())
+        for sev, text in c.events:
+            self.statustext(sev, text)
+        c.events.clear()
+        if c.mode != mode_before or c.armed != was_armed:
+            self.log.event(f"mode {c.mode} armed {int(c.armed)}")
+        q = frames.rot_to_quat(self.vehicle.state.R_ned_frd)
+        self.log.row(self.t_sim, self.vehicle.state, q, self.vehicle.thrust_n,
+                     [self.thrust_cmd, *self.rates_cmd], c.mode, c.armed, c.landed_state,
+                     self.clearance, self.collision_idx)
+        self.collision_idx = -1
+        if not self.cfg.lockstep and self.t_sim + 1e-9 >= self.next_hb:
+            self.send_heartbeat()
+            self.next_hb += 1.0
+        for name, sched in self.sched.items():
+            for stream in sched.due(self.t_sim):
+                self.send_stream(name, stream)
+
+    def _check_collision(self) -> None:
+        if self.commander.crashed:
+            return
+        clr, idx, kind = self.world.clearance(self.vehicle.state.p_ned)
+        self.clearance = clr
+        if clr < 0.0:
+            self.collisions += 1
+            self.collision_idx = idx
+            p_map = frames.ned_to_map(self.vehicle.state.p_ned, self.frame)
+            self.commander.crash(f"Collision with {kind} obstacles[{idx}] at "
+                                 f"{', '.join(f'{x:.2f}' for x in p_map)} ({self.frame}): crashed")
+            self.vehicle.disable()
+
+    # --- setpoints ------------------------------------------------------------------------------
+    def on_setpoint(self, msg, link_name: str) -> None:
+        last = self.setpoint.thrust if self.setpoint else 0.0
+        sp, reason = decode(msg, last, self.rate_max, self.stats)
+        if sp is None:
+            self.log.event(f"setpoint rejected: {reason}")
+            if self.t_sim - self.last_reject_note >= 1.0 or self.cfg.lockstep:
+                self.last_reject_note = self.t_sim
+                self.statustext(4, f"Offboard setpoint rejected: {reason}")
+        else:
+            v = self.profile.vehicle
+            if not (v.thrust_min - 1e-9 <= sp.thrust <= v.thrust_max + 1e-9):
+                self.stats.thrust_outside_vehicle_limits += 1
+            self.setpoint = sp
+            self.commander.setpoint_received(self.t_sim)
+        if self.cfg.lockstep:
+            target = min(max(self.t_sim, msg.time_boot_ms / 1000.0), self.t_sim + MAX_LOCKSTEP_ADVANCE_S)
+            while (self.n_steps + 1) * self.dt <= target + 1e-9:
+                self.step()
+            self.send_stream(link_name, "LOCAL_POSITION_NED")
+            self.send_stream(link_name, "ATTITUDE_QUATERNION")
+
+    # --- main loop ------------------------------------------------------------------------------
+    def ready_line(self) -> str:
+        return json.dumps({"event": "ready", "host": self.cfg.host,
+                           "api_listen": self.links["api"].listen_port, "api_port": self.cfg.api_port,
+                           "gcs_listen": self.links["gcs"].listen_port, "gcs_port": self.cfg.gcs_port,
+                           "lockstep": self.cfg.lockstep, "vehicle": self.profile.vehicle.name,
+                           "physics_dt_s": self.dt, "start_ned": self.vehicle.state.p_ned.tolist()})
+
+    def summary(self) -> dict:
+        s = self.stats
+        return {"event": "exit", "sim_time_s": round(self.t_sim, 6), "collisions": self.collisions,
+                "setpoints_received": s.received, "setpoints_accepted": s.accepted,
+                "setpoints_rejected": s.rejected, "rejected_nonfinite": s.rejected_nonfinite,
+                "rejected_out_of_range": s.rejected_range, "rejected_type_mask": s.rejected_mask,
+                "thrust_outside_vehicle_limits": s.thrust_outside_vehicle_limits,
+                "max_abs_rate_radps": [round(x, 6) for x in s.max_abs_rate],
+                "datagrams": sum(lk.rx_datagrams for lk in self.links.values()),
+                "bad_datagrams": sum(lk.rx_bad for lk in self.links.values())}
+
+    def run(self) -> None:
+        print(self.ready_line(), flush=True)
+        wall0 = time.monotonic()
+        next_wall_hb = wall0
+        socks = [lk.sock for lk in self.links.values()]
+        while not self.stop:
+            now = time.monotonic()
+            if self.cfg.lockstep:
+                if now >= next_wall_hb:
+                    self.send_heartbeat()
+                    next_wall_hb += 1.0
+                    if next_wall_hb < now:
+                        next_wall_hb = now + 1.0
+                timeout = max(0.0, next_wall_hb - time.monotonic())
+            else:
+                n = 0
+                while (self.n_steps + 1) * self.dt <= now - wall0 and n < 25:
+                    self.step()
+                    n += 1
+                timeout = max(0.0, (self.n_steps + 1) * self.dt - (time.monotonic() - wall0))
+            try:
+                ready, _, _ = select.select(socks, [], [], min(timeout, 0.05))
+            except InterruptedError:
+                continue
+            for name, link in self.links.items():
+                if link.sock in ready:
+                    for msg, addr in link.receive(64):
+                        self.handlers.handle(msg, name, addr)
+
+    def close(self) -> None:
+        self.log.close()
+        for lk in self.links.values():
+            lk.close()

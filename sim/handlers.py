@@ -1,0 +1,194 @@
+"""Incoming MAVLink: commands (COMMAND_LONG/INT, each ACKed to its sender), setpoints, parameters,
+PING/TIMESYNC, mission list requests. Messages for other systems/components are ignored."""
+from __future__ import annotations
+
+import math
+
+from offboard import px4
+from sim import commander as cmdr
+from sim import telemetry
+from sim.params import ParamError
+from sim.transport import COMPID, SYSID, mavlink2 as mv
+
+CMD_NAV_LOITER_UNLIM, CMD_NAV_RTL, CMD_NAV_LAND, CMD_NAV_TAKEOFF = 17, 20, 21, 22
+CMD_DO_SET_MODE, CMD_ARM_DISARM = 176, 400
+CMD_SET_MESSAGE_INTERVAL, CMD_REQUEST_MESSAGE, CMD_REQUEST_AUTOPILOT_CAPABILITIES = 511, 512, 520
+
+
+def _num(x) -> float:
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+class Handlers:
+    def __init__(self, sim):
+        self.sim = sim
+
+    def handle(self, msg, link: str, addr) -> None:
+        t = msg.get_type()
+        fn = getattr(self, "on_" + t.lower(), None)
+        if fn is None:
+            return
+        tgt = getattr(msg, "target_system", 0)
+        if t not in ("PING",) and tgt not in (0, SYSID):
+            return
+        fn(msg, link, addr)
+
+    # --- helpers -------------------------------------------------------------------------------
+    def ack(self, msg, link, addr, command: int, result: int) -> None:
+        a = mv.MAVLink_command_ack_message(command, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent())
+        self.sim.links[link].send(a, addr)
+
+    def _param_value(self, name: str):
+        p = self.sim.params
+        return mv.MAVLink_param_value_message(name.encode(), p.wire_value(name), p.spec(name).ptype,
+                                              len(p.names), p.index(name))
+
+    # --- setpoints -------------------------------------------------------------------------------
+    def on_set_attitude_target(self, msg, link, addr) -> None:
+        if msg.target_component not in (0, COMPID):
+            return
+        self.sim.on_setpoint(msg, link)
+
+    # --- commands ---------------------------------------------------------------------------------
+    def on_command_long(self, msg, link, addr) -> None:
+        if msg.target_component not in (0, COMPID):
+            return
+        p = [_num(getattr(msg, f"param{i}")) for i in range(1, 8)]
+        self.command(msg, link, addr, msg.command, p)
+
+    def on_command_int(self, msg, link, addr) -> None:
+        if msg.target_component not in (0, COMPID):
+            return
+        p = [_num(msg.param1), _num(msg.param2), _num(msg.param3), _num(msg.param4),
+             msg.x * 1e-7, msg.y * 1e-7, _num(msg.z)]
+        self.command(msg, link, addr, msg.command, p)
+
+    def command(self, msg, link, addr, command: int, p: list) -> None:
+        sim, c = self.sim, self.sim.commander
+        t = sim.t_sim
+        sim.log.event(f"command {command} from {msg.get_srcSystem()}/{msg.get_srcComponent()} on {link}")
+        if command == CMD_ARM_DISARM:
+            force = abs(p[1] - px4.FORCE_MAGIC) < 0.5
+            res = c.arm(t, force) if p[0] >= 0.5 else c.disarm(t, force)
+            if res == cmdr.ACCEPTED and c.armed and p[0] >= 0.5:
+                sim.home_ned[:2] = sim.vehicle.state.p_ned[:2]
+                if sim.profile.is_multicopter and sim.vehicle.grounded:
+                    sim.home_ned[2] = sim.vehicle.state.p_ned[2]
+        elif command == CMD_DO_SET_MODE:
+            self.ack(msg, link, addr, command, cmdr.ACCEPTED)  # the MAVLink layer's immediate ACK
+            res = self._set_mode(p)
+        elif command == CMD_NAV_TAKEOFF:
+            res = self._takeoff(p[6])
+        elif command == CMD_NAV_LAND:
+            res = c.request_mode("AUTO.LAND", t)
+        elif command == CMD_NAV_RTL:
+            res = c.request_mode("AUTO.RTL", t)
+        elif command == CMD_NAV_LOITER_UNLIM:
+            res = c.request_mode("AUTO.LOITER", t)
+        elif command == CMD_SET_MESSAGE_INTERVAL:
+            res = self._set_interval(link, p[0], p[1])
+        elif command in (CMD_REQUEST_MESSAGE, CMD_REQUEST_AUTOPILOT_CAPABILITIES):
+            mid = 148 if command == CMD_REQUEST_AUTOPILOT_CAPABILITIES else p[0]
+            name = telemetry.NAMES.get(int(mid)) if math.isfinite(mid) else None
+            res = cmdr.ACCEPTED if name or (math.isfinite(mid) and int(mid) == 0) else cmdr.UNSUPPORTED
+            self.ack(msg, link, addr, command, res)
+            if name:
+                sim.send_stream(link, name, addr)
+            elif res == cmdr.ACCEPTED:
+                sim.links[link].send(telemetry.heartbeat(sim), addr)
+            return
+        else:
+            res = cmdr.UNSUPPORTED
+        for sev, text in c.events:
+            sim.statustext(sev, text)
+        c.events.clear()
+        sim.log.event(f"ack {command} result {res}")
+        self.ack(msg, link, addr, command, res)
+
+    def _set_mode(self, p: list) -> int:
+        sim = self.sim
+        if not all(math.isfinite(x) for x in p[:3]) or not (int(p[0]) & px4.MODE_FLAG_CUSTOM_MODE_ENABLED):
+            return cmdr.DENIED
+        name = px4.mode_name(px4.encode_custom_mode(int(p[1]) & 0xFF, int(p[2]) & 0xFF))
+        return sim.commander.request_mode(name, sim.t_sim)
+
+    def _takeoff(self, alt_amsl: float) -> int:
+        sim = self.sim
+        if not sim.profile.is_multicopter:
+            return cmdr.DENIED
+        if math.isfinite(alt_amsl):
+            rel = alt_amsl - (telemetry.ALT0_M - sim.home_ned[2])
+            if rel > 0.5:
+                sim.params.set("MIS_TAKEOFF_ALT", round(rel, 3))
+        return sim.commander.request_mode("AUTO.TAKEOFF", sim.t_sim)
+
+    def _set_interval(self, link: str, mid: float, interval_us: float) -> int:
+        if not (math.isfinite(mid) and math.isfinite(interval_us)):
+            return cmdr.DENIED
+        if int(mid) == 0:  # HEARTBEAT stays at 1 Hz, as PX4's
+            return cmdr.ACCEPTED
+        name = telemetry.NAMES.get(int(mid))
+        if name is None or name in telemetry.REQUEST_ONLY:
+            return cmdr.UNSUPPORTED
+        self.sim.sched[link].set_interval(name, interval_us, self.sim.t_sim)
+        return cmdr.ACCEPTED
+
+    def on_set_mode(self, msg, link, addr) -> None:
+        """The legacy SET_MODE message (MAVProxy): answered with one COMMAND_ACK for DO_SET_MODE."""
+        res = self._set_mode([float(msg.base_mode), float((msg.custom_mode >> 16) & 0xFF),
+                              float((msg.custom_mode >> 24) & 0xFF)])
+        self.ack(msg, link, addr, CMD_DO_SET_MODE, res)
+
+    # --- parameters -------------------------------------------------------------------------------
+    def on_param_request_list(self, msg, link, addr) -> None:
+        for name in self.sim.params.names:
+            self.sim.links[link].send(self._param_value(name), addr)
+
+    def _param_name(self, raw) -> str:
+        if isinstance(raw, bytes):
+            raw = raw.decode("ascii", "replace")
+        return str(raw).split("\x00")[0]
+
+    def on_param_request_read(self, msg, link, addr) -> None:
+        p = self.sim.params
+        if msg.param_index >= 0:
+            if msg.param_index >= len(p.names):
+                return
+            name = p.names[msg.param_index]
+        else:
+            name = self._param_name(msg.param_id)
+            if name not in p:
+                return
+        self.sim.links[link].send(self._param_value(name), addr)
+
+    def on_param_set(self, msg, link, addr) -> None:
+        p, name = self.sim.params, self._param_name(msg.param_id)
+        if name not in p:
+            return
+        try:
+            p.set(name, p.from_wire(name, msg.param_value, msg.param_type))
+            self.sim.param_changed(name)
+            self.sim.log.event(f"param {name}={p[name]}")
+        except ParamError as exc:
+            self.sim.statustext(4, f"param set rejected: {exc}")
+        for lk in self.sim.links.values():  # PX4 broadcasts the new value
+            lk.send(self._param_value(name))
+
+    # --- misc ---------------------------------------------------------------------------------------
+    def on_ping(self, msg, link, addr) -> None:
+        if msg.target_system == 0:
+            reply = mv.MAVLink_ping_message(msg.time_usec, msg.seq, msg.get_srcSystem(), msg.get_srcComponent())
+            self.sim.links[link].send(reply, addr)
+
+    def on_timesync(self, msg, link, addr) -> None:
+        if msg.tc1 == 0:
+            now_ns = int(self.sim.t_sim * 1e9)
+            self.sim.links[link].send(mv.MAVLink_timesync_message(now_ns, msg.ts1), addr)
+
+    def on_mission_request_list(self, msg, link, addr) -> None:
+        reply = mv.MAVLink_mission_count_message(msg.get_srcSystem(), msg.get_srcComponent(), 0,
+                                                 getattr(msg, "mission_type", 0))
+        self.sim.links[link].send(reply, addr)

@@ -1,0 +1,135 @@
+"""Telemetry streams per link, scheduled on the simulator's clock, and message builders.
+
+Rates are changed with SET_MESSAGE_INTERVAL (interval_us: -1 off, 0 default). HEARTBEAT stays at
+1 Hz whatever is asked (PX4 does the same). GLOBAL_POSITION_INT / HOME_POSITION come from a fixed
+geodetic origin (PX4 SIH's default, Zurich) at local NED (0, 0, 0).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from offboard import frames
+from sim.transport import mavlink2 as mv
+
+LAT0_DEG, LON0_DEG, ALT0_M = 47.397742, 8.545594, 488.0
+EARTH_R = 6371000.0
+IDS = {"ATTITUDE": 30, "ATTITUDE_QUATERNION": 31, "LOCAL_POSITION_NED": 32, "GLOBAL_POSITION_INT": 33,
+       "ODOMETRY": 331, "HOME_POSITION": 242, "SYS_STATUS": 1, "EXTENDED_SYS_STATE": 245,
+       "BATTERY_STATUS": 147, "VFR_HUD": 74, "AUTOPILOT_VERSION": 148}
+NAMES = {v: k for k, v in IDS.items()}
+REQUEST_ONLY = ("AUTOPILOT_VERSION",)
+DEFAULT_HZ = {
+    "api": {"ATTITUDE": 50.0, "ATTITUDE_QUATERNION": 50.0, "LOCAL_POSITION_NED": 30.0, "ODOMETRY": 30.0,
+            "GLOBAL_POSITION_INT": 10.0, "HOME_POSITION": 0.5, "SYS_STATUS": 2.0,
+            "EXTENDED_SYS_STATE": 5.0, "BATTERY_STATUS": 1.0, "VFR_HUD": 4.0},
+    "gcs": {"ATTITUDE": 20.0, "ATTITUDE_QUATERNION": 10.0, "LOCAL_POSITION_NED": 10.0, "ODOMETRY": 0.0,
+            "GLOBAL_POSITION_INT": 5.0, "HOME_POSITION": 0.5, "SYS_STATUS": 1.0,
+            "EXTENDED_SYS_STATE": 1.0, "BATTERY_STATUS": 0.5, "VFR_HUD": 4.0},
+}
+# SYS_STATUS sensor bits: gyro, accel, mag, baro, GPS, rate ctl, attitude, yaw, z, xy, motors, AHRS.
+SENSORS = 1 | 2 | 4 | 8 | 32 | 1024 | 2048 | 4096 | 8192 | 16384 | 32768 | (1 << 21)
+PREARM_BIT = 1 << 28  # MAV_SYS_STATUS_PREARM_CHECK
+
+
+def ned_to_geodetic(p_ned: np.ndarray) -> tuple[int, int, int]:
+    """(lat 1e7 deg, lon 1e7 deg, alt mm AMSL) of a local NED point."""
+    lat = LAT0_DEG + math.degrees(p_ned[0] / EARTH_R)
+    lon = LON0_DEG + math.degrees(p_ned[1] / EARTH_R) / math.cos(math.radians(LAT0_DEG))
+    return int(round(lat * 1e7)), int(round(lon * 1e7)), int(round((ALT0_M - p_ned[2]) * 1000))
+
+
+class Schedule:
+    """Stream intervals and next due times (simulated seconds) for one link."""
+
+    def __init__(self, link_name: str):
+        self.default = DEFAULT_HZ[link_name]
+        self.interval = {k: (1.0 / hz if hz > 0 else None) for k, hz in self.default.items()}
+        self.next_due = {k: 0.0 for k in self.interval}
+
+    def set_interval(self, name: str, interval_us: float, t: float) -> None:
+        if interval_us < 0:
+            self.interval[name] = None
+        elif interval_us == 0:
+            hz = self.default[name]
+            self.interval[name] = 1.0 / hz if hz > 0 else None
+        else:
+            self.interval[name] = interval_us * 1e-6
+        self.next_due[name] = t
+
+    def due(self, t: float) -> list[str]:
+        out = []
+        for name, iv in self.interval.items():
+            if iv is None:
+                continue
+            if t + 1e-9 >= self.next_due[name]:
+                out.append(name)
+                nd = self.next_due[name] + iv
+                self.next_due[name] = nd if nd > t else t + iv  # no bursts after a pause
+        return out
+
+
+def build(name: str, sim) -> object:
+    """One MAVLink message describing the simulator's current state."""
+    s, t = sim.vehicle.state, sim.t_sim
+    tb = int(round(t * 1000))
+    R = s.R_ned_frd
+    w = s.omega_frd
+    if name == "ATTITUDE":
+        r, p, y = frames.euler_frd_from_rot(R)
+        return mv.MAVLink_attitude_message(tb, r, p, y, *w)
+    if name == "ATTITUDE_QUATERNION":
+        q = frames.rot_to_quat(R)
+        return mv.MAVLink_attitude_quaternion_message(tb, *q, *w, [0.0, 0.0, 0.0, 0.0])
+    if name == "LOCAL_POSITION_NED":
+        return mv.MAVLink_local_position_ned_message(tb, *s.p_ned, *s.v_ned)
+    if name == "ODOMETRY":
+        q = frames.rot_to_quat(R)
+        v_body = R.T @ s.v_ned   # child frame BODY_FRD: velocity in body axes (MAVLink, PX4)
+        nan21 = [float("nan")] + [0.0] * 20
+        return mv.MAVLink_odometry_message(int(round(t * 1e6)), 1, 12, *s.p_ned, q, *v_body, *w,
+                                           nan21, nan21, 0, 0, 100)
+    if name == "GLOBAL_POSITION_INT":
+        lat, lon, alt = ned_to_geodetic(s.p_ned)
+        rel = int(round((sim.home_ned[2] - s.p_ned[2]) * 1000))
+        yaw = frames.euler_frd_from_rot(R)[2]
+        hdg = int(round(math.degrees(yaw) % 360.0 * 100)) % 36000
+        v = np.clip(np.round(s.v_ned * 100), -32767, 32767).astype(int)
+        return mv.MAVLink_global_position_int_message(tb, lat, lon, alt, rel, *v.tolist(), hdg)
+    if name == "HOME_POSITION":
+        lat, lon, alt = ned_to_geodetic(sim.home_ned)
+        return mv.MAVLink_home_position_message(lat, lon, alt, *sim.home_ned, [1.0, 0.0, 0.0, 0.0],
+                                                0.0, 0.0, 0.0, int(round(t * 1e6)))
+    if name == "SYS_STATUS":
+        health = SENSORS | (PREARM_BIT if sim.prearm_ok() else 0)
+        return mv.MAVLink_sys_status_message(SENSORS | PREARM_BIT, SENSORS | PREARM_BIT, health, 100,
+                                             sim.battery_mv(), 500 if sim.commander.armed else 0,
+                                             sim.battery_pct(), 0, 0, 0, 0, 0, 0)
+    if name == "EXTENDED_SYS_STATE":
+        return mv.MAVLink_extended_sys_state_message(0, sim.commander.landed_state)
+    if name == "BATTERY_STATUS":
+        cells = [sim.battery_mv() // 4] * 4 + [65535] * 6
+        return mv.MAVLink_battery_status_message(0, 1, 3, 2500, cells, 500 if sim.commander.armed else 0,
+                                                 -1, -1, sim.battery_pct())
+    if name == "VFR_HUD":
+        yaw = frames.euler_frd_from_rot(R)[2]
+        gs = float(np.linalg.norm(s.v_ned[:2]))
+        thr = int(round(100 * sim.thrust_cmd)) if sim.commander.armed else 0
+        return mv.MAVLink_vfr_hud_message(gs, gs, int(math.degrees(yaw) % 360), thr,
+                                          ALT0_M - s.p_ned[2], -s.v_ned[2])
+    if name == "AUTOPILOT_VERSION":
+        # MISSION_FLOAT|PARAM_FLOAT|MISSION_INT|COMMAND_INT|PARAM_ENCODE_BYTEWISE|SET_ATTITUDE_TARGET|
+        # SET_POSITION_TARGET_LOCAL_NED|..._GLOBAL_INT|FLIGHT_TERMINATION|MAVLINK2 (no FTP)
+        caps = 1 | 2 | 4 | 8 | 16 | 64 | 128 | 256 | 2048 | 8192
+        sw = (1 << 24) | (16 << 16) | (0 << 8) | 255  # v1.16.0 official
+        return mv.MAVLink_autopilot_version_message(caps, sw, sw, 0, 0, [0] * 8, [0] * 8, [0] * 8,
+                                                    0, 0, 1, [0] * 18)
+    raise KeyError(name)
+
+
+def heartbeat(sim) -> object:
+    from offboard import px4
+    c = sim.commander
+    return mv.MAVLink_heartbeat_message(sim.mav_type, 12, px4.base_mode_flags(c.armed, c.mode),
+                                        c.custom_mode(), c.system_status(), 3)
