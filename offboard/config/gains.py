@@ -25,6 +25,7 @@ class Gains:
     u_floor_frac: float  # thrust floor, fraction of m g (or of max thrust without gravity)
     ki: float = 0.0          # companion: integral gain on position error, N/(m s)
     integral_limit_n: float = 0.0  # companion: bound on the integral force estimate, N
+    sphere_ramp: bool = False      # smooth the sphere term's switch-on over |v| in [delta, 2 delta]
 
 
 _POSITIVE = {"kp", "kv", "kz1", "kobs", "k_d", "k_e", "rd", "lam"}
@@ -35,7 +36,12 @@ def parse_gains(doc: dict, path: str) -> Gains:
     vals = {}
     for fd in fields(Gains):
         kw = {} if fd.default is MISSING else {"default": fd.default}
-        if fd.name == "u_floor_frac":
+        if fd.name == "sphere_ramp":
+            v = f.raw(fd.name, False)
+            if not isinstance(v, bool):
+                f.fail(fd.name, f"must be true or false, got {v!r}")
+            vals[fd.name] = v
+        elif fd.name == "u_floor_frac":
             vals[fd.name] = f.number(fd.name, **kw, min=0.0, max=1.0)
         elif fd.name in _POSITIVE:
             vals[fd.name] = f.number(fd.name, **kw, positive=True)

@@ -1,0 +1,18 @@
+# Rate-level gains (mapping (c) of RATE_LOOP_NOTES.md) for the paper's quadrotor flown by the
+# companion through a PX4-like rate loop. kz2 is unused at this level.
+kp: 0.1       # N/m. As the torque-level set: sqrt(kp/m) = 0.45 rad/s
+kv: 0.45      # N/(m/s). Critically damped
+kz1: 5.0      # 1/s. Must stay well below the inner rate loop's bandwidth (~0.5 of ~10 rad/s); 18 diverges
+kz2: 0.0      # unused by the rate-level chain
+kobs: 1.5     # N m. As the torque-level set
+katt: 1.0
+kreg: 0.1
+lam: 0.1      # m/s
+delta: 0.05   # m/s
+eps: 0.5      # m. k_d eps = 5
+k_d: 10.0     # 1/m
+k_e: 5.0      # s/m^2
+rd: 3.0       # m
+u_floor_frac: 0.2   # of m g (RATE_LOOP_NOTES)
+ki: 0.02      # N/(m s). Bounded slow integral against hover-thrust error; < kv kp / m = 0.09 for stability
+integral_limit_n: 0.74   # N. 15 % of m g: covers a 15 % hover-thrust error

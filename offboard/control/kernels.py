@@ -1,0 +1,279 @@
+"""Compiled (numba) kernels of the obstacle terms: the same jets as `jets.py`/`obstacles.py`,
+one obstacle at a time on unboxed tuples, so a control step costs microseconds, not a millisecond.
+
+Scalar jet: (x, x', x''). Vector jet: (v, v', v'') with each a 3-tuple.
+`obstacles.gyro_terms_reference` is the readable numpy version; tests hold the two equal.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+_OPT = dict(cache=True, fastmath=False, nogil=True)
+
+
+@njit(**_OPT)
+def _add(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+@njit(**_OPT)
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+@njit(**_OPT)
+def _scl(s, a):
+    return (s * a[0], s * a[1], s * a[2])
+
+
+@njit(**_OPT)
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@njit(**_OPT)
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+@njit(**_OPT)
+def _smul(a, b):
+    return (a[0] * b[0], a[1] * b[0] + a[0] * b[1], a[2] * b[0] + 2.0 * a[1] * b[1] + a[0] * b[2])
+
+
+@njit(**_OPT)
+def _sfun(a, f0, f1, f2):
+    return (f0, f1 * a[1], f2 * a[1] * a[1] + f1 * a[2])
+
+
+@njit(**_OPT)
+def _ssqrt(a):
+    s = math.sqrt(a[0])
+    return _sfun(a, s, 0.5 / s, -0.25 / (s * s * s))
+
+
+@njit(**_OPT)
+def _srecip(a):
+    r = 1.0 / a[0]
+    return _sfun(a, r, -r * r, 2.0 * r * r * r)
+
+
+@njit(**_OPT)
+def _sexp(a):
+    e = math.exp(a[0])
+    return _sfun(a, e, e, e)
+
+
+@njit(**_OPT)
+def _ssig(a, k):
+    s = 0.5 * (1.0 + math.tanh(0.5 * k * a[0]))
+    ds = k * s * (1.0 - s)
+    return _sfun(a, s, ds, k * ds * (1.0 - 2.0 * s))
+
+
+@njit(**_OPT)
+def _sramp(a, delta):
+    """Quintic smoothstep of (a - delta)/delta: 0 below delta, 1 above 2 delta, C2 between."""
+    x = (a[0] - delta) / delta
+    if x <= 0.0:
+        return (0.0, 0.0, 0.0)
+    if x >= 1.0:
+        return (1.0, 0.0, 0.0)
+    s = x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
+    ds = 30.0 * x * x * (x - 1.0) * (x - 1.0) / delta
+    dds = 60.0 * x * (x - 1.0) * (2.0 * x - 1.0) / (delta * delta)
+    return _sfun(a, s, ds, dds)
+
+
+@njit(**_OPT)
+def _vdot(A, B):
+    return (_dot(A[0], B[0]), _dot(A[1], B[0]) + _dot(A[0], B[1]),
+            _dot(A[2], B[0]) + 2.0 * _dot(A[1], B[1]) + _dot(A[0], B[2]))
+
+
+@njit(**_OPT)
+def _vcross(A, B):
+    return (_cross(A[0], B[0]), _add(_cross(A[1], B[0]), _cross(A[0], B[1])),
+            _add(_add(_cross(A[2], B[0]), _scl(2.0, _cross(A[1], B[1]))), _cross(A[0], B[2])))
+
+
+@njit(**_OPT)
+def _svmul(s, V):
+    return (_scl(s[0], V[0]), _add(_scl(s[1], V[0]), _scl(s[0], V[1])),
+            _add(_add(_scl(s[2], V[0]), _scl(2.0 * s[1], V[1])), _scl(s[0], V[2])))
+
+
+@njit(**_OPT)
+def _proj_perp(V, a):
+    """Per order: v - (a.v) a, for a constant unit a."""
+    return (_sub(V[0], _scl(_dot(a, V[0]), a)), _sub(V[1], _scl(_dot(a, V[1]), a)),
+            _sub(V[2], _scl(_dot(a, V[2]), a)))
+
+
+@njit(**_OPT)
+def _k1k2(theta, rho, r, kobs, katt, eps, k_d, rd):
+    k1 = _sexp((katt * theta[0] - katt, katt * theta[1], katt * theta[2]))
+    sig = _ssig((rd + r - rho[0] - eps, -rho[1], -rho[2]), k_d)
+    k2 = _smul(sig, _srecip((rho[0] - r, rho[1], rho[2])))
+    return _smul(k1, (kobs * k2[0], kobs * k2[1], kobs * k2[2]))
+
+
+@njit(**_OPT)
+def _cylinder(P, V, o, a, r, kobs, katt, lam, eps, k_d, k_e, rd):
+    v = _proj_perp(V, a)
+    delta = (_sub(o, P[0]), _scl(-1.0, P[1]), _scl(-1.0, P[2]))
+    d = _proj_perp(delta, a)
+    rho = _ssqrt(_vdot(d, d))
+    vv = _vdot(v, v)
+    nv = _ssqrt((vv[0] + lam * lam, vv[1], vv[2]))
+    theta = _smul(_vdot(d, v), _srecip(_smul(rho, nv)))
+    vxd = _vcross(v, d)
+    side = (_dot(a, vxd[0]), _dot(a, vxd[1]), _dot(a, vxd[2]))
+    s = _ssig(side, k_e)
+    sigma = (2.0 * s[0] - 1.0, 2.0 * s[1], 2.0 * s[2])
+    gain = _smul(_k1k2(theta, rho, r, kobs, katt, eps, k_d, rd), sigma)
+    axp = (_cross(a, V[0]), _cross(a, V[1]), _cross(a, V[2]))
+    return _svmul(gain, axp)
+
+
+@njit(**_OPT)
+def _sphere(P, V, o, r, kobs, katt, kreg, eps, k_d, rd, ramp, delta):
+    d = (_sub(o, P[0]), _scl(-1.0, P[1]), _scl(-1.0, P[2]))
+    rho2 = _vdot(d, d)
+    rho = _ssqrt(rho2)
+    vv = _vdot(V, V)
+    dv = _vdot(d, V)
+    nv = _ssqrt(vv)
+    theta = _smul(dv, _srecip(_smul(rho, nv)))
+    a = _smul(rho2, vv)
+    b = _smul(dv, dv)
+    nreg2 = ((1.0 + kreg) * a[0] - b[0], (1.0 + kreg) * a[1] - b[1], (1.0 + kreg) * a[2] - b[2])
+    gain = _smul(_k1k2(theta, rho, r, kobs, katt, eps, k_d, rd), _srecip(_ssqrt(nreg2)))
+    if ramp:
+        gain = _smul(gain, _sramp(nv, delta))
+    return _svmul(gain, _vcross(_vcross(V, d), V))
+
+
+@njit(**_OPT)
+def _acc(out, T):
+    for k in range(3):
+        for j in range(3):
+            out[k, j] += T[k][j]
+
+
+@njit(**_OPT)
+def gyro_kernel(p, v, a, jk, cyl_point, cyl_axis, cyl_radius, ic, sph_center, sph_radius, isp,
+                spheres_on, kobs, katt, kreg, lam, eps, k_d, k_e, rd, ramp, delta):
+    """Sum of the G_i p_dot jets over the cylinders `ic` and (if spheres_on) the spheres `isp`;
+    `ramp` multiplies the sphere terms by a smooth 0-1 ramp of |v| over [delta, 2 delta]."""
+    P = ((p[0], p[1], p[2]), (v[0], v[1], v[2]), (a[0], a[1], a[2]))
+    V = ((v[0], v[1], v[2]), (a[0], a[1], a[2]), (jk[0], jk[1], jk[2]))
+    out = np.zeros((3, 3))
+    for n in range(ic.shape[0]):
+        i = ic[n]
+        o = (cyl_point[i, 0], cyl_point[i, 1], cyl_point[i, 2])
+        ax = (cyl_axis[i, 0], cyl_axis[i, 1], cyl_axis[i, 2])
+        _acc(out, _cylinder(P, V, o, ax, cyl_radius[i], kobs, katt, lam, eps, k_d, k_e, rd))
+    if spheres_on:
+        for n in range(isp.shape[0]):
+            i = isp[n]
+            o = (sph_center[i, 0], sph_center[i, 1], sph_center[i, 2])
+            _acc(out, _sphere(P, V, o, sph_radius[i], kobs, katt, kreg, eps, k_d, rd, ramp, delta))
+    return out
+
+
+@njit(**_OPT)
+def _mv(R, x):
+    """R @ x for a 3x3 array and a 3-tuple."""
+    return (R[0, 0] * x[0] + R[0, 1] * x[1] + R[0, 2] * x[2],
+            R[1, 0] * x[0] + R[1, 1] * x[1] + R[1, 2] * x[2],
+            R[2, 0] * x[0] + R[2, 1] * x[1] + R[2, 2] * x[2])
+
+
+@njit(**_OPT)
+def _mtv(R, x):
+    """R^T @ x."""
+    return (R[0, 0] * x[0] + R[1, 0] * x[1] + R[2, 0] * x[2],
+            R[0, 1] * x[0] + R[1, 1] * x[1] + R[2, 1] * x[2],
+            R[0, 2] * x[0] + R[1, 2] * x[1] + R[2, 2] * x[2])
+
+
+@njit(**_OPT)
+def _t(a):
+    return (a[0], a[1], a[2])
+
+
+@njit(**_OPT)
+def _guard(u, u_floor):
+    if abs(u) >= u_floor:
+        return u
+    return u_floor if u >= 0.0 else -u_floor
+
+
+@njit(**_OPT)
+def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a, c_d, kp, kv, kz1,
+               kz2, u_floor, cyl_point, cyl_axis, cyl_radius, ic, sph_center, sph_radius, isp,
+               delta, kobs, katt, kreg, lam, eps, k_d, k_e, rd, ramp):
+    """The law in one compiled call (see law.py for the equations).
+
+    full=True: the paper's chain -> (tau[3], u_ddot, V2, Vdot2, z1[3], z2[3]).
+    full=False: mapping (c) -> (omega[3], u_dot, V1, Vdot1, z1[3], g_d[3]); w_a, ud ignored.
+    Returned as one flat array of 14 numbers.
+    """
+    p, v, w, goal, fhat = _t(p_a), _t(v_a), _t(w_a), _t(goal_a), _t(fhat_a)
+    J, e, f0 = _t(J_a), _t(e_a), _t(f0_a)
+    g = _mv(R, _scl(u, e))
+    f = _add(_sub(f0, _scl(c_d, v)), fhat)
+    acc = _scl(1.0 / m, _add(g, f))
+    if full:
+        wxe = _cross(w, e)
+        g_dot = _mv(R, _add(_scl(u, wxe), _scl(ud, e)))
+        jerk = _scl(1.0 / m, _sub(g_dot, _scl(c_d, acc)))
+    else:
+        wxe = (0.0, 0.0, 0.0)
+        g_dot = (0.0, 0.0, 0.0)
+        jerk = (0.0, 0.0, 0.0)
+    speed = math.sqrt(_dot(v, v))
+    phi = gyro_kernel(np.array(p), np.array(v), np.array(acc), np.array(jerk), cyl_point, cyl_axis,
+                      cyl_radius, ic, sph_center, sph_radius, isp, speed > delta, kobs, katt,
+                      kreg, lam, eps, k_d, k_e, rd, ramp, delta)
+    ep = _sub(p, goal)
+    f_dot = _scl(-c_d, acc)
+    g_d = _sub(_sub(_scl(-kp, ep), _scl(kv, v)), _add(f, _t(phi[0])))
+    g_d_dot = _sub(_sub(_scl(-kp, v), _scl(kv, acc)), _add(f_dot, _t(phi[1])))
+    z1 = _sub(g, g_d)
+    a_d = _sub(_sub(g_d_dot, v), _scl(kz1, z1))
+    out = np.empty(14)
+    if full:
+        f_ddot = _scl(-c_d, jerk)
+        g_d_ddot = _sub(_sub(_scl(-kp, acc), _scl(kv, jerk)), _add(f_ddot, _t(phi[2])))
+        z2 = _sub(g_dot, a_d)
+        b_d = _sub(_sub(_sub(_sub(g_d_ddot, acc), _scl(kz1, _sub(g_dot, g_d_dot))), z1),
+                   _scl(kz2, z2))
+        c = _sub(_sub(_mtv(R, b_d), _scl(u, _cross(w, wxe))), _scl(2.0 * ud, wxe))
+        u_ddot = _dot(e, c)
+        wd = _scl(1.0 / _guard(u, u_floor), _cross(e, c))
+        Jw = (J[0] * w[0], J[1] * w[1], J[2] * w[2])
+        gyro = _cross(Jw, w)
+        tau = (J[0] * wd[0] - gyro[0], J[1] * wd[1] - gyro[1], J[2] * wd[2] - gyro[2])
+        V = 0.5 * (kp * _dot(ep, ep) + m * _dot(v, v) + _dot(z1, z1) + _dot(z2, z2))
+        Vd = -kv * _dot(v, v) - kz1 * _dot(z1, z1) - kz2 * _dot(z2, z2)
+        first, scalar, last = tau, u_ddot, z2
+    else:
+        c1 = _mtv(R, a_d)
+        first = _scl(1.0 / _guard(u, u_floor), _cross(e, c1))
+        scalar = _dot(e, c1)
+        V = 0.5 * (kp * _dot(ep, ep) + m * _dot(v, v) + _dot(z1, z1))
+        Vd = -kv * _dot(v, v) - kz1 * _dot(z1, z1)
+        last = g_d
+    for k in range(3):
+        out[k] = first[k]
+        out[6 + k] = z1[k]
+        out[9 + k] = last[k]
+    out[3], out[4], out[5] = scalar, V, Vd
+    out[12] = 0.0
+    out[13] = 0.0
+    return out

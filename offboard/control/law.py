@@ -1,0 +1,227 @@
+"""The gyroscopic backstepping law (Garimella, Sheckells, Kobilarov, CDC 2016), pure functions.
+
+Frames: world NED, body FRD (docs/CONTRACTS.md); the law itself is frame-agnostic given the body
+thrust axis e and the known external force f. Equations as in IMPLEMENTER_NOTES.md, with E2
+(the -G p''' term of g_dd) included through the exact jets of `obstacles.gyro_terms`.
+
+Two closures are provided:
+  torque_command  the paper's full chain: inputs tau and u_ddot, Lyapunov function V2 (13);
+  rate_command    the chain stopped one stage early (RATE_LOOP_NOTES.md, mapping (c)):
+                  inputs omega (perpendicular to e) and u_dot, Lyapunov function V1.
+Known external force: f = m g_vec - c_d p_dot (+ a slowly integrated estimate f_hat for the
+rate-level companion). Drag makes the law cancel c_d p_dot, so the damping applied is kv.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import NonFiniteCommandError, NonFiniteStateError
+from .kernels import law_kernel
+from .obstacles import ObstacleParams, ObstacleSet, _in_range, gyro_terms
+
+
+@dataclass(frozen=True)
+class LawParams:
+    mass: float               # kg
+    J: np.ndarray             # (3,) diagonal inertia, kg m^2, body FRD
+    e: np.ndarray             # (3,) unit thrust axis, body FRD
+    f0_ned: np.ndarray        # (3,) constant external force (gravity), N
+    c_drag: float             # linear drag the law cancels, N/(m/s)
+    kp: float
+    kv: float
+    kz1: float
+    kz2: float
+    u_floor: float            # N: floor of u in the divisions omega = e x c / u
+    ki: float                 # companion integral gain, N/(m s)
+    f_hat_max: float          # bound on the integrated force estimate, N
+    obstacle: ObstacleParams
+
+    @classmethod
+    def from_config(cls, vehicle, gains) -> "LawParams":
+        """From `offboard.config` Vehicle and Gains."""
+        m = vehicle.mass_kg
+        g = vehicle.gravity_mps2
+        floor_ref = m * g if g > 0 else vehicle.max_thrust_n
+        op = ObstacleParams(kobs=gains.kobs, katt=gains.katt, kreg=gains.kreg, lam=gains.lam,
+                            delta=gains.delta, eps=gains.eps, k_d=gains.k_d, k_e=gains.k_e,
+                            rd=gains.rd, sphere_ramp=gains.sphere_ramp)
+        return cls(mass=m, J=np.asarray(vehicle.inertia_kgm2, float),
+                   e=np.asarray(vehicle.thrust_axis_frd, float),
+                   f0_ned=np.array([0.0, 0.0, m * g]), c_drag=vehicle.linear_drag_nspm,
+                   kp=gains.kp, kv=gains.kv, kz1=gains.kz1, kz2=gains.kz2,
+                   u_floor=gains.u_floor_frac * floor_ref, ki=gains.ki,
+                   f_hat_max=gains.integral_limit_n, obstacle=op)
+
+
+@dataclass(frozen=True)
+class TorqueCommand:
+    tau_frd: np.ndarray   # N m
+    u_ddot: float         # N/s^2
+    V2: float
+    Vdot2: float          # predicted: -kv |v|^2 - kz1 |z1|^2 - kz2 |z2|^2
+    z1: np.ndarray
+    z2: np.ndarray
+    clearance: float      # nearest surface among obstacles in range (inf if none), m
+
+
+@dataclass(frozen=True)
+class RateCommand:
+    omega_frd: np.ndarray  # rad/s, component along e is zero
+    u_dot: float           # N/s
+    V1: float
+    Vdot1: float           # predicted with an ideal rate actuator: -kv |v|^2 - kz1 |z1|^2
+    z1: np.ndarray
+    g_d: np.ndarray        # desired thrust vector, NED, N
+    clearance: float
+
+
+def _check_finite(**arrays) -> None:
+    for name, x in arrays.items():
+        if not np.all(np.isfinite(x)):
+            raise NonFiniteStateError(f"{name} is not finite: {np.asarray(x).tolist()}")
+
+
+def _guarded(u: float, u_floor: float) -> float:
+    """u for the divisions omega = e x c / u, kept at least u_floor in magnitude (sign kept).
+
+    The satellite's u -> 0 at the goal makes (11) singular; the floor applies to the division
+    only, so the thrust itself can still go to zero."""
+    return u if abs(u) >= u_floor else (u_floor if u >= 0 else -u_floor)
+
+
+def _translational(p, v, acc, jerk, p_goal, P: LawParams, obs: ObstacleSet, f_hat):
+    """g_d and its first two time derivatives along the actual trajectory, and the clearance."""
+    phi, clearance = gyro_terms(obs, p, v, acc, jerk, P.obstacle)
+    f = P.f0_ned - P.c_drag * v + f_hat
+    f_dot = -P.c_drag * acc
+    f_ddot = -P.c_drag * jerk
+    ep = p - p_goal
+    g_d = -P.kp * ep - P.kv * v - f - phi[0]                 # (8)
+    g_d_dot = -P.kp * v - P.kv * acc - f_dot - phi[1]
+    g_d_ddot = -P.kp * acc - P.kv * jerk - f_ddot - phi[2]   # E2: phi[2] holds the -G p''' term
+    return g_d, g_d_dot, g_d_ddot, ep, clearance
+
+
+def torque_command(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned,
+                   P: LawParams, obs: ObstacleSet) -> TorqueCommand:
+    """The paper's law (11)-(12): torque and thrust acceleration for the extended plant.
+
+    Compiled; `torque_command_reference` is the same law written in numpy."""
+    args = _pack(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned, None)
+    ic, isp, clearance = _in_range(obs, args[0], P.obstacle)
+    out = _kernel(True, args, P, obs, ic, isp)
+    if not np.all(np.isfinite(out)):
+        raise NonFiniteCommandError(f"non-finite torque command {out[:4].tolist()}")
+    return TorqueCommand(out[0:3], float(out[3]), float(out[4]), float(out[5]), out[6:9],
+                         out[9:12], clearance)
+
+
+def _pack(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned, f_hat_ned):
+    """Inputs as float arrays, refused if any is not finite."""
+    arrs = (np.asarray(p_ned, float).reshape(3), np.asarray(v_ned, float).reshape(3),
+            np.asarray(R_ned_frd, float).reshape(3, 3), np.asarray(omega_frd, float).reshape(3),
+            float(u), float(u_dot), np.asarray(p_goal_ned, float).reshape(3),
+            np.zeros(3) if f_hat_ned is None else np.asarray(f_hat_ned, float).reshape(3))
+    names = ("p_ned", "v_ned", "R_ned_frd", "omega_frd", "u", "u_dot", "p_goal_ned", "f_hat_ned")
+    for name, x in zip(names, arrs):
+        if not np.all(np.isfinite(x)):
+            raise NonFiniteStateError(f"{name} is not finite: {np.asarray(x).tolist()}")
+    return arrs
+
+
+def _kernel(full, args, P: LawParams, obs: ObstacleSet, ic, isp):
+    p, v, R, w, u, ud, goal, fhat = args
+    op = P.obstacle
+    return law_kernel(full, p, v, R, w, u, ud, goal, fhat, P.mass, P.J, P.e, P.f0_ned, P.c_drag,
+                      P.kp, P.kv, P.kz1, P.kz2, P.u_floor, obs.cyl_point, obs.cyl_axis,
+                      obs.cyl_radius, ic, obs.sph_center, obs.sph_radius, isp, op.delta, op.kobs,
+                      op.katt, op.kreg, op.lam, op.eps, op.k_d, op.k_e, op.rd, op.sphere_ramp)
+
+
+def torque_command_reference(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned,
+                             P: LawParams, obs: ObstacleSet) -> TorqueCommand:
+    """`torque_command` in plain numpy: the readable statement of the law."""
+    _check_finite(p_ned=p_ned, v_ned=v_ned, R_ned_frd=R_ned_frd, omega_frd=omega_frd,
+                  u=u, u_dot=u_dot, p_goal_ned=p_goal_ned)
+    R, w, e, m = R_ned_frd, omega_frd, P.e, P.mass
+    g = R @ (e * u)
+    acc = (g + P.f0_ned - P.c_drag * v_ned) / m
+    w_x_e = np.cross(w, e)
+    g_dot = R @ (w_x_e * u + e * u_dot)
+    jerk = (g_dot - P.c_drag * acc) / m
+    g_d, g_d_dot, g_d_ddot, ep, clearance = _translational(
+        p_ned, v_ned, acc, jerk, p_goal_ned, P, obs, 0.0)
+    z1 = g - g_d
+    a_d = g_d_dot - v_ned - P.kz1 * z1
+    z2 = g_dot - a_d
+    b_d = g_d_ddot - acc - P.kz1 * (g_dot - g_d_dot) - z1 - P.kz2 * z2
+    c = R.T @ b_d - np.cross(w, w_x_e) * u - 2.0 * w_x_e * u_dot
+    u_ddot = float(e @ c)                                        # (12)
+    w_dot = np.cross(e, c) / _guarded(u, P.u_floor)
+    tau = P.J * w_dot - np.cross(P.J * w, w)                     # (11)
+    V2 = 0.5 * (P.kp * ep @ ep + m * v_ned @ v_ned + z1 @ z1 + z2 @ z2)       # (13)
+    Vdot2 = -P.kv * v_ned @ v_ned - P.kz1 * z1 @ z1 - P.kz2 * z2 @ z2         # (14)
+    if not (np.all(np.isfinite(tau)) and np.isfinite(u_ddot) and np.isfinite(V2)):
+        raise NonFiniteCommandError(f"non-finite torque command {tau.tolist()}, {u_ddot}")
+    return TorqueCommand(tau, u_ddot, float(V2), float(Vdot2), z1, z2, clearance)
+
+
+def lyapunov_v2(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned, P, obs) -> float:
+    """V2 (13) of a state (for checks along the flow)."""
+    return torque_command(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned, P, obs).V2
+
+
+def rate_command(p_ned, v_ned, R_ned_frd, u, p_goal_ned, P: LawParams, obs: ObstacleSet,
+                 f_hat_ned=None) -> RateCommand:
+    """Mapping (c): omega = e x c1 / u, u_dot = e . c1 with c1 = R^T a_d (RATE_LOOP_NOTES.md).
+
+    `u` is the companion's own thrust state (N), `f_hat_ned` an estimate of the unmodelled
+    force (see `integrate_f_hat`), treated as constant. Compiled; `rate_command_reference`
+    is the numpy statement.
+    """
+    args = _pack(p_ned, v_ned, R_ned_frd, np.zeros(3), u, 0.0, p_goal_ned, f_hat_ned)
+    ic, isp, clearance = _in_range(obs, args[0], P.obstacle)
+    out = _kernel(False, args, P, obs, ic, isp)
+    if not np.all(np.isfinite(out)):
+        raise NonFiniteCommandError(f"non-finite rate command {out[:4].tolist()}")
+    return RateCommand(out[0:3], float(out[3]), float(out[4]), float(out[5]), out[6:9],
+                       out[9:12], clearance)
+
+
+def rate_command_reference(p_ned, v_ned, R_ned_frd, u, p_goal_ned, P: LawParams,
+                           obs: ObstacleSet, f_hat_ned=None) -> RateCommand:
+    """`rate_command` in plain numpy."""
+    f_hat = np.zeros(3) if f_hat_ned is None else np.asarray(f_hat_ned, float)
+    _check_finite(p_ned=p_ned, v_ned=v_ned, R_ned_frd=R_ned_frd, u=u, p_goal_ned=p_goal_ned,
+                  f_hat_ned=f_hat)
+    R, e, m = R_ned_frd, P.e, P.mass
+    g = R @ (e * u)
+    acc = (g + P.f0_ned - P.c_drag * v_ned + f_hat) / m
+    g_d, g_d_dot, _, ep, clearance = _translational(
+        p_ned, v_ned, acc, np.zeros(3), p_goal_ned, P, obs, f_hat)
+    z1 = g - g_d
+    a_d = g_d_dot - v_ned - P.kz1 * z1
+    c1 = R.T @ a_d
+    omega = np.cross(e, c1) / _guarded(u, P.u_floor)
+    u_dot = float(e @ c1)
+    V1 = 0.5 * (P.kp * ep @ ep + m * v_ned @ v_ned + z1 @ z1)
+    Vdot1 = -P.kv * v_ned @ v_ned - P.kz1 * z1 @ z1
+    if not (np.all(np.isfinite(omega)) and np.isfinite(u_dot) and np.isfinite(V1)):
+        raise NonFiniteCommandError(f"non-finite rate command {omega.tolist()}, {u_dot}")
+    return RateCommand(omega, u_dot, float(V1), float(Vdot1), z1, g_d, clearance)
+
+
+def integrate_f_hat(f_hat_ned, p_ned, p_goal_ned, dt: float, P: LawParams) -> np.ndarray:
+    """One step of the bounded slow integral f_hat' = ki (p - p_goal), |f_hat| <= f_hat_max.
+
+    f_hat stands for a constant unmodelled force (a wrong hover thrust or thrust scale); at
+    equilibrium it converges to it and the position error to zero (PID-like; stable for
+    ki < kv kp / m).
+    """
+    f = np.asarray(f_hat_ned, float) + dt * P.ki * (np.asarray(p_ned, float) - p_goal_ned)
+    n = float(np.linalg.norm(f))
+    if n > P.f_hat_max:
+        f *= P.f_hat_max / n if n > 0 else 0.0
+    return f if np.all(np.isfinite(f)) else np.zeros(3)

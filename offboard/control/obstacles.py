@@ -1,0 +1,191 @@
+"""Gyroscopic steering terms G_i p_dot of the obstacle primitives, with exact time derivatives.
+
+Implements IMPLEMENTER_NOTES.md ("Obstacle terms"), errata applied:
+  E1  steering axis v x d (not d x v): the vehicle is pushed away from the obstacle;
+  E3  cylinder side sign sigma = 2 S_ke(a . (v x d)) - 1 (not S);
+  E4  sphere hard switch at |v| = delta kept, as in the paper.
+Only the products G_i p_dot are ever formed. They are evaluated on jets p^ = [p, p', p''],
+v^ = [p', p'', p'''], so Phi = [G p', d/dt(G p'), d2/dt2(G p')] comes out exact.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InsideObstacleError
+from .kernels import gyro_kernel
+from .jets import jcross, jdot, jexp, jfun, jmul, jrecip, jscale, jsigmoid, jsqrt
+
+# Obstacles farther than rd + SKIP_SIGMOID_UNITS / k_d from their surface contribute below
+# exp(-SKIP_SIGMOID_UNITS) of kobs: skipping them is exact to rounding.
+SKIP_SIGMOID_UNITS = 20.0
+
+
+@dataclass(frozen=True)
+class ObstacleParams:
+    kobs: float
+    katt: float
+    kreg: float
+    lam: float
+    delta: float
+    eps: float
+    k_d: float
+    k_e: float
+    rd: float
+    sphere_ramp: bool = False   # E4 option: smooth ramp of the sphere term over |v| in [delta, 2 delta]
+
+    @property
+    def skip_distance(self) -> float:
+        """Surface distance beyond which an obstacle is skipped."""
+        return self.rd + SKIP_SIGMOID_UNITS / self.k_d
+
+
+class ObstacleSet:
+    """Cylinders (point, unit axis, radius) and spheres (centre, radius), all NED."""
+
+    def __init__(self, cyl_point: np.ndarray, cyl_axis: np.ndarray, cyl_radius: np.ndarray,
+                 sph_center: np.ndarray, sph_radius: np.ndarray):
+        self.cyl_point = np.asarray(cyl_point, float).reshape(-1, 3)
+        axis = np.asarray(cyl_axis, float).reshape(-1, 3)
+        self.cyl_axis = axis / np.linalg.norm(axis, axis=1, keepdims=True) if len(axis) else axis
+        self.cyl_radius = np.asarray(cyl_radius, float).reshape(-1)
+        self.sph_center = np.asarray(sph_center, float).reshape(-1, 3)
+        self.sph_radius = np.asarray(sph_radius, float).reshape(-1)
+
+    @classmethod
+    def from_map(cls, m) -> "ObstacleSet":
+        """From an `offboard.config.ObstacleMap` (already NED)."""
+        return cls(m.cyl_point_ned, m.cyl_axis_ned, m.cyl_radius, m.sph_center_ned, m.sph_radius)
+
+    @classmethod
+    def empty(cls) -> "ObstacleSet":
+        z = np.zeros((0, 3))
+        return cls(z, z, np.zeros(0), z, np.zeros(0))
+
+    def __len__(self) -> int:
+        return len(self.cyl_radius) + len(self.sph_radius)
+
+    def nearby(self, p_ned: np.ndarray, surface_range: float):
+        """Indices of cylinders and spheres whose surface is within `surface_range` of p, and
+        the surface distances of those (brute force; a spatial index can replace this)."""
+        d = self.cyl_point - p_ned
+        d -= np.sum(d * self.cyl_axis, axis=1, keepdims=True) * self.cyl_axis
+        c_cyl = np.sqrt(np.sum(d * d, axis=1)) - self.cyl_radius
+        c_sph = np.sqrt(np.sum((self.sph_center - p_ned) ** 2, axis=1)) - self.sph_radius
+        ic = np.nonzero(c_cyl <= surface_range)[0]
+        isp = np.nonzero(c_sph <= surface_range)[0]
+        return ic, isp, c_cyl[ic], c_sph[isp]
+
+
+def _k2(rho: np.ndarray, r: np.ndarray, op: ObstacleParams) -> np.ndarray:
+    """k2 = kobs S_kd(rd + r - rho - eps) / (rho - r), on jets; r constant."""
+    arg = -rho.copy()
+    arg[0] += op.rd + r - op.eps
+    gap = rho.copy()
+    gap[0] -= r
+    return op.kobs * jmul(jsigmoid(arg, op.k_d), jrecip(gap))
+
+
+def _k1(theta: np.ndarray, op: ObstacleParams) -> np.ndarray:
+    """k1 = exp(katt (theta - 1))."""
+    a = op.katt * theta
+    a[0] -= op.katt
+    return jexp(a)
+
+
+def _ramp(speed: np.ndarray, delta: float) -> np.ndarray:
+    """Quintic smoothstep of x = (|v| - delta)/delta on a jet: 0 for x <= 0, 1 for x >= 1, C2."""
+    x = np.clip((speed[0] - delta) / delta, 0.0, 1.0)
+    s = x**3 * (10.0 - 15.0 * x + 6.0 * x * x)
+    ds = 30.0 * x * x * (x - 1.0) ** 2 / delta
+    dds = 60.0 * x * (x - 1.0) * (2.0 * x - 1.0) / delta**2
+    return jfun(speed, s, ds, dds)
+
+
+def cylinder_terms(p_jet, v_jet, point, axis, radius, op: ObstacleParams, m_jet=None) -> np.ndarray:
+    """Sum over cylinders of the jet of G_i p_dot. p_jet, v_jet: (3, 3); returns (3, 3).
+
+    `m_jet` is the jet of the vector G multiplies (default v_jet). Passing [p', 0, 0], [0, p'', 0]
+    or [0, 0, p(3)] isolates the three terms of Phi2: G'' p', 2 G' p'' and G p(3)."""
+    m_jet = v_jet if m_jet is None else m_jet
+    a = axis[None]                                          # (1, N, 3), constant
+    vj = v_jet[:, None, :]                                  # (3, 1, 3)
+    v = vj - np.sum(vj * a, axis=-1, keepdims=True) * a     # projected velocity (17)
+    delta = -np.broadcast_to(p_jet[:, None, :], (3, len(radius), 3)).copy()
+    delta[0] += point                                       # o - p
+    d = delta - np.sum(delta * a, axis=-1, keepdims=True) * a   # (18)
+    rho = jsqrt(jdot(d, d))                                 # (19)
+    vv = jdot(v, v)
+    vv[0] += op.lam ** 2
+    theta = jmul(jdot(d, v), jrecip(jmul(rho, jsqrt(vv))))
+    side = np.sum(a * jcross(v, d), axis=-1)               # a . (v x d); a is constant
+    sigma = 2.0 * jsigmoid(side, op.k_e)
+    sigma[0] -= 1.0                                         # E1, E3
+    gain = jmul(jmul(_k1(theta, op), _k2(rho, radius, op)), sigma)
+    axp = np.cross(a, m_jet[:, None, :])                    # a x p_dot (linear: per order)
+    return jscale(gain, axp).sum(axis=1)
+
+
+def sphere_terms(p_jet, v_jet, center, radius, op: ObstacleParams, m_jet=None) -> np.ndarray:
+    """Sum over spheres of the jet of G_i p_dot (zero when |p_dot| <= delta: E4 hard switch,
+    optionally smoothed by a ramp). `m_jet` as in cylinder_terms."""
+    mj = np.broadcast_to((v_jet if m_jet is None else m_jet)[:, None, :], (3, len(radius), 3))
+    vj = np.broadcast_to(v_jet[:, None, :], (3, len(radius), 3))
+    d = -np.broadcast_to(p_jet[:, None, :], (3, len(radius), 3)).copy()
+    d[0] += center                                          # o - p
+    rho2 = jdot(d, d)
+    rho = jsqrt(rho2)
+    vv = jdot(vj, vj)
+    dv = jdot(d, vj)
+    theta = jmul(dv, jrecip(jmul(rho, jsqrt(vv))))
+    nreg2 = (1.0 + op.kreg) * jmul(rho2, vv) - jmul(dv, dv)
+    axis = jcross(vj, d)                                    # E1: v x d
+    gain = jmul(jmul(_k1(theta, op), _k2(rho, radius, op)), jrecip(jsqrt(nreg2)))
+    if op.sphere_ramp:
+        gain = jmul(gain, _ramp(jsqrt(vv), op.delta))
+    return jscale(gain, jcross(axis, mj)).sum(axis=1)
+
+
+def gyro_terms(obs: ObstacleSet, p_ned, v_ned, a_ned, j_ned, op: ObstacleParams):
+    """[Phi0, Phi1, Phi2] = [G p', d/dt (G p'), d2/dt2 (G p')] as a (3, 3) array, and the
+    smallest surface distance among the obstacles in range (inf if none). Compiled kernel;
+    `gyro_terms_reference` is the same computation in numpy.
+
+    Raises InsideObstacleError when p is on or inside an obstacle in range.
+    """
+    ic, isp, nearest = _in_range(obs, p_ned, op)
+    if len(ic) == 0 and len(isp) == 0:
+        return np.zeros((3, 3)), nearest
+    phi = gyro_kernel(np.asarray(p_ned, float), np.asarray(v_ned, float), np.asarray(a_ned, float),
+                      np.asarray(j_ned, float), obs.cyl_point, obs.cyl_axis, obs.cyl_radius, ic,
+                      obs.sph_center, obs.sph_radius, isp,
+                      bool(float(np.linalg.norm(v_ned)) > op.delta), op.kobs, op.katt, op.kreg,
+                      op.lam, op.eps, op.k_d, op.k_e, op.rd, op.sphere_ramp, op.delta)
+    return phi, nearest
+
+
+def _in_range(obs: ObstacleSet, p_ned, op: ObstacleParams):
+    ic, isp, c_cyl, c_sph = obs.nearby(p_ned, op.skip_distance)
+    nearest = float(min(np.min(c_cyl, initial=np.inf), np.min(c_sph, initial=np.inf)))
+    if not (nearest > 0.0):
+        raise InsideObstacleError(f"position {np.asarray(p_ned).tolist()} is on or inside an "
+                                  f"obstacle (surface distance {nearest:.3g} m)")
+    return ic, isp, nearest
+
+
+def gyro_terms_reference(obs: ObstacleSet, p_ned, v_ned, a_ned, j_ned, op: ObstacleParams,
+                         m_jet=None):
+    """The numpy reference of `gyro_terms` (vectorized jets over the obstacles in range)."""
+    phi = np.zeros((3, 3))
+    ic, isp, nearest = _in_range(obs, p_ned, op)
+    if len(ic) == 0 and len(isp) == 0:
+        return phi, nearest
+    p_jet = np.stack([p_ned, v_ned, a_ned]).astype(float)
+    v_jet = np.stack([v_ned, a_ned, j_ned]).astype(float)
+    if len(ic):
+        phi += cylinder_terms(p_jet, v_jet, obs.cyl_point[ic], obs.cyl_axis[ic], obs.cyl_radius[ic],
+                              op, m_jet)
+    if len(isp) and float(np.linalg.norm(v_ned)) > op.delta:
+        phi += sphere_terms(p_jet, v_jet, obs.sph_center[isp], obs.sph_radius[isp], op, m_jet)
+    return phi, nearest

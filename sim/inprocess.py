@@ -1,0 +1,76 @@
+"""In-process closed loop: the torque-level law on the paper's plant, no MAVLink, no clock.
+
+Used by `offboard reproduce`, the tests and the benchmarks. Pure computation; the caller writes
+files. The vehicle starts at rest at the start point, level, with u = m g (hover) or 0 (no gravity).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from offboard.control import ControlLawError, InsideObstacleError, LawParams, ObstacleSet, torque_command
+from sim.dynamics import RigidBodyState, reorthonormalize, step_semi_implicit
+
+
+@dataclass
+class Trace:
+    """Every step of a run (NED). Arrays have one row per step, the initial state included."""
+
+    t: np.ndarray
+    p_ned: np.ndarray
+    v_ned: np.ndarray
+    u: np.ndarray
+    tau_frd: np.ndarray
+    V2: np.ndarray
+    Vdot2: np.ndarray
+    reached: bool
+    time_to_goal: float | None
+    failure: str | None       # None, or why the run stopped early (e.g. inside an obstacle)
+
+
+def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: float,
+        t_max: float, pos_tol: float = 0.1, vel_tol: float = 0.05) -> Trace:
+    """Fly from rest at the start to the goal; stop when within tolerances or at t_max."""
+    m = params.mass
+    u0 = float(np.linalg.norm(params.f0_ned))
+    s = RigidBodyState(np.asarray(p_start_ned, float).copy(), np.zeros(3), np.eye(3),
+                       np.zeros(3), u0, 0.0)
+    goal = np.asarray(p_goal_ned, float)
+    n_max = int(np.ceil(t_max / dt)) + 1
+    T, P, V, U = np.empty(n_max), np.empty((n_max, 3)), np.empty((n_max, 3)), np.empty(n_max)
+    TAU, V2, VD = np.empty((n_max, 3)), np.empty(n_max), np.empty(n_max)
+    reached, t_goal, failure, k = False, None, None, 0
+    for k in range(n_max):
+        try:
+            cmd = torque_command(s.p_ned, s.v_ned, s.R_ned_frd, s.omega_frd, s.u, s.u_dot, goal,
+                                 params, obstacles)
+        except InsideObstacleError as exc:
+            failure = f"collision: {exc}"
+            break
+        except ControlLawError as exc:
+            failure = f"control law: {exc}"
+            break
+        T[k], P[k], V[k], U[k] = k * dt, s.p_ned, s.v_ned, s.u
+        TAU[k], V2[k], VD[k] = cmd.tau_frd, cmd.V2, cmd.Vdot2
+        if (np.linalg.norm(s.p_ned - goal) < pos_tol and np.linalg.norm(s.v_ned) < vel_tol):
+            reached, t_goal = True, k * dt
+            k += 1
+            break
+        f_ext = params.f0_ned - params.c_drag * s.v_ned
+        s = step_semi_implicit(s, cmd.tau_frd, cmd.u_ddot, dt, m, params.J, params.e, f_ext)
+        if k % 1000 == 999:
+            s.R_ned_frd = reorthonormalize(s.R_ned_frd)
+    else:
+        k = n_max
+    return Trace(T[:k], P[:k], V[:k], U[:k], TAU[:k], V2[:k], VD[:k], reached, t_goal, failure)
+
+
+def run_scenario(scenario, pos_tol=None, vel_tol=None) -> Trace:
+    """Run a loaded `offboard.config.Scenario`'s `reproduce` section."""
+    spec = scenario.reproduce
+    params = LawParams.from_config(spec.vehicle, spec.gains)
+    m = scenario.map
+    return run(m.from_map_frame(scenario.start_map), m.from_map_frame(scenario.goal_map), params,
+               ObstacleSet.from_map(m), spec.dt_s, spec.t_max_s,
+               pos_tol or scenario.position_tol_m, vel_tol or scenario.velocity_tol_mps)
