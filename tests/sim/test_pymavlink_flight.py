@@ -1,0 +1,66 @@
+"""A whole flight with pymavlink's mavutil, both as udpin (the simulator sends to us first) and
+udpout (we send first, the simulator answers the peer)."""
+from __future__ import annotations
+
+import math
+import time
+
+import pytest
+from conftest import Streamer, free_udp_port
+
+from offboard import px4
+
+ARM, SET_MODE, LAND = 400, 176, 21
+
+
+def fly(c, sim):
+    hb = c.wait_heartbeat()
+    assert hb.autopilot == 12 and hb.type == 2
+    assert px4.mode_name(hb.custom_mode) == "AUTO.LOITER"
+    lp = c.recv("LOCAL_POSITION_NED", 5)
+    assert lp is not None and abs(lp.z) < 1e-6
+    with Streamer(c) as st:
+        time.sleep(0.5)
+        assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 0]
+        st.set(thrust=0.0)
+        assert c.command(ARM, 1) == 0
+        st.set(thrust=0.65)
+        up = c.recv("LOCAL_POSITION_NED", 6, cond=lambda m: m.z < -2.0)
+        assert up is not None, "did not climb 2 m"
+        st.set(thrust=0.49)
+        time.sleep(1.0)
+        st.set(r=0.5, thrust=0.49)
+        a0 = c.fresh("ATTITUDE", 2)
+        time.sleep(1.0)
+        a1 = c.fresh("ATTITUDE", 2)
+        st.set(r=0.0)
+        dyaw = math.remainder(a1.yaw - a0.yaw, 2 * math.pi)
+        assert 0.2 < dyaw < 0.8, dyaw
+        assert c.command(SET_MODE, *px4.do_set_mode_params("AUTO.LOITER"), acks=2) == [0, 0]
+    hold = c.fresh("HEARTBEAT", 3, cond=lambda m: px4.mode_name(m.custom_mode) == "AUTO.LOITER")
+    assert hold is not None and px4.is_armed(hold.base_mode)
+    z_hold = c.fresh("LOCAL_POSITION_NED", 2).z
+    time.sleep(1.5)
+    assert abs(c.fresh("LOCAL_POSITION_NED", 2).z - z_hold) < 0.5, "Hold does not hold altitude"
+    assert c.command(LAND) == 0
+    landed = c.recv("EXTENDED_SYS_STATE", 30, cond=lambda m: m.landed_state == 1)
+    assert landed is not None, "never landed"
+    disarmed = c.recv("HEARTBEAT", 8, cond=lambda m: not px4.is_armed(m.base_mode))
+    assert disarmed is not None, "no auto-disarm after landing"
+
+
+def test_pymavlink_udpin(start_sim, client_factory):
+    port = free_udp_port()
+    c = client_factory(f"udpin:127.0.0.1:{port}")
+    sim = start_sim(api_port=port)
+    fly(c, sim)
+    s = sim.stop()
+    assert s["setpoints_rejected"] == 0 and s["setpoints_accepted"] > 100 and s["collisions"] == 0
+
+
+def test_pymavlink_udpout(start_sim, client_factory):
+    sim = start_sim()  # no default destination: it must answer the peer that sends first
+    c = client_factory(f"udpout:127.0.0.1:{sim.ready['api_listen']}")
+    c.m.mav.heartbeat_send(6, 8, 0, 0, 0)
+    fly(c, sim)
+    assert sim.stop()["setpoints_rejected"] == 0
