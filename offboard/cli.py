@@ -59,6 +59,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--start", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="start/climb point, map frame")
     f.add_argument("--connect", help="autopilot URL (udpin://0.0.0.0:14540 ...); none: bundled simulator")
     f.add_argument("--lockstep", action="store_true", help="with --connect: the simulator runs lockstep")
+    f.add_argument("--lockstep-tolerance-ms", type=_float,
+                   help="accept a lockstep step ending this short of its stamp (default: the bundled "
+                        "simulator's physics step, else 0)")
     f.add_argument("--realtime", action="store_true", help="bundled simulator in real time (default lockstep)")
     f.add_argument("--airborne", action="store_true", help="bundled simulator starts hovering at --start")
     f.add_argument("--land", action="store_true", help="land at the goal instead of holding")
@@ -75,6 +78,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--connect", required=True, help="autopilot URL")
     d.add_argument("--control", help="control socket: tcp://127.0.0.1:PORT or unix:///PATH")
     d.add_argument("--lockstep", action="store_true", help="the simulator runs lockstep")
+    d.add_argument("--lockstep-tolerance-ms", type=_float, default=0.0, help="see `fly`")
     d.add_argument("--start", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="take-off point, map frame")
 
     for name, hlp in (("goto", "send a goal to the daemon"), ("hold", "ask the daemon to hold"),

@@ -104,7 +104,8 @@ class Daemon:
         start_ned = inp.obstacle_map.from_map_frame(np.array(a.start, float)) if a.start else None
         cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=a.lockstep,
                             hold_at_goal=True, pos_tol_m=a.pos_tol, vel_tol_mps=a.vel_tol,
-                            clearance_margin_m=a.clearance_margin)
+                            clearance_margin_m=a.clearance_margin,
+                            lockstep_tolerance_ms=a.lockstep_tolerance_ms)
         self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, log=self.log)
         self.log("mission_start", goal=[round(float(x), 3) for x in inp.obstacle_map.to_map_frame(goal_ned)])
 

@@ -14,17 +14,33 @@ class LockstepStall(Exception):
     """No step-done telemetry within the stall timeout despite re-sends."""
 
 
+def _clamped_dt(measured: float, nominal: float) -> float:
+    """The period that actually elapsed, kept within [0.25, 4] x nominal."""
+    return min(max(measured, 0.25 * nominal), 4.0 * nominal)
+
+
 class RealtimeClock:
     lockstep = False
 
     def __init__(self, link, rate_hz: float):
         self.link, self.dt = link, 1.0 / rate_hz
         self._next = time.monotonic()
+        self.last_dt, self._t_prev = self.dt, None
 
     def now(self) -> float:
         return time.monotonic()
 
+    def _measure(self) -> None:
+        t = self.now()
+        if self._t_prev is not None:
+            self.last_dt = _clamped_dt(t - self._t_prev, self.dt)
+        self._t_prev = t
+
     def wait_next(self) -> None:
+        self._wait()
+        self._measure()
+
+    def _wait(self) -> None:
         self._next += self.dt
         now = time.monotonic()
         if self._next < now - self.dt:         # fell behind by more than a period: resync
@@ -39,12 +55,19 @@ class RealtimeClock:
 
 
 class LockstepClock:
+    """`tolerance_ms`: accept a step that ends this much short of the stamp (a simulator whose
+    fixed physics step does not divide the control period stops at the last whole step)."""
+
     lockstep = True
 
-    def __init__(self, link, rate_hz: float, resend_s: float = 0.1, stall_s: float = 3.0):
+    def __init__(self, link, rate_hz: float, resend_s: float = 0.1, stall_s: float = 3.0,
+                 tolerance_ms: float = 0.0):
         self.link, self.dt = link, 1.0 / rate_hz
-        self.resend_s, self.stall_s = resend_s, stall_s
+        self.resend_s, self.stall_s, self.tol_ms = resend_s, stall_s, float(tolerance_ms)
         self._pending = None        # (setpoint, stamp_ms, first_send_wall, last_send_wall)
+        self.last_dt, self._t_prev = self.dt, None
+
+    _measure = RealtimeClock._measure
 
     def now(self) -> float:
         t = self.link.state.t_vehicle()
@@ -61,10 +84,14 @@ class LockstepClock:
 
     def _done(self, stamp_ms: int) -> bool:
         s = self.link.state
-        return min(s.t_pos_vehicle, s.t_att_vehicle) * 1000.0 >= stamp_ms - 0.5
+        return min(s.t_pos_vehicle, s.t_att_vehicle) * 1000.0 >= stamp_ms - 0.5 - self.tol_ms
 
     def wait_next(self) -> None:
         """Block until the simulator has stepped to the last setpoint's stamp."""
+        self._wait()
+        self._measure()
+
+    def _wait(self) -> None:
         if self._pending is None:
             self.link.poll(0.0)
             return

@@ -131,7 +131,8 @@ def run_fly(a, log) -> int:
         ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust)
         cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=lockstep,
                             t_max_s=inp.t_max_s, land=a.land, pos_tol_m=inp.pos_tol_m,
-                            vel_tol_mps=inp.vel_tol_mps, clearance_margin_m=a.clearance_margin)
+                            vel_tol_mps=inp.vel_tol_mps, clearance_margin_m=a.clearance_margin,
+                            lockstep_tolerance_ms=_lockstep_tolerance_ms(a, sim))
         rec = Recorder(frame) if (a.log or a.plot) else None
         mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
         _install_signals(mission)
@@ -168,6 +169,14 @@ def run_fly(a, log) -> int:
             "outcome", "reason", "reached", "time_to_goal", "min_clearance", "final_error_m",
             "collisions", "setpoints_sent", "setpoint_rate_hz")}))
     return exit_code(Outcome(summary["outcome"]))
+
+
+def _lockstep_tolerance_ms(a, sim) -> float:
+    if a.lockstep_tolerance_ms is not None:
+        return a.lockstep_tolerance_ms
+    if sim is not None and sim.ready and "physics_dt_s" in sim.ready:
+        return 1000.0 * float(sim.ready["physics_dt_s"])
+    return 0.0
 
 
 def _collisions(simsum):

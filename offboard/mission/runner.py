@@ -34,6 +34,7 @@ class MissionConfig:
     start_ned: np.ndarray | None = None     # climb target when the vehicle starts on the ground
     rate_hz: float = 100.0
     lockstep: bool = False
+    lockstep_tolerance_ms: float = 0.0       # see LockstepClock
     t_max_s: float = 90.0                    # mission time from the first OFFBOARD request
     land: bool = False
     hold_at_goal: bool = False               # daemon: stay in OFFBOARD at the goal
@@ -72,8 +73,8 @@ class Mission:
                  recorder=None, log=None):
         self.link, self.ctl, self.cfg, self.map = link, controller, cfg, obstacle_map
         self.recorder, self.log = recorder, (log or (lambda event, **kw: None))
-        self.clock = (LockstepClock(link, cfg.rate_hz) if cfg.lockstep
-                      else RealtimeClock(link, cfg.rate_hz))
+        self.clock = (LockstepClock(link, cfg.rate_hz, tolerance_ms=cfg.lockstep_tolerance_ms)
+                      if cfg.lockstep else RealtimeClock(link, cfg.rate_hz))
         self.margin = (cfg.clearance_margin_m if cfg.clearance_margin_m is not None
                        else float(controller.vehicle.radius_m))
         self.report = Report()
@@ -94,7 +95,7 @@ class Mission:
 
     # -- helpers -----------------------------------------------------------------------------
     def _enter(self, phase: str) -> None:
-        self.log("phase", phase=phase, frm=self.phase, t=round(self.clock.now(), 3))
+        self.log("phase", phase=phase, frm=self.phase, t_mission=round(self.clock.now(), 3))
         self.phase, self._phase_t, self._phase_wall = phase, self.clock.now(), time.monotonic()
 
     def _in_phase_s(self) -> float:
@@ -102,6 +103,12 @@ class Mission:
 
     def _phase_wall_s(self) -> float:
         return time.monotonic() - self._phase_wall
+
+    def _timed_out(self, limit_s: float) -> bool:
+        """Past `limit_s` on both clocks (in lockstep a simulator may send HEARTBEAT on either),
+        or past 3 x limit_s of wall time whatever the mission clock says."""
+        wall = self._phase_wall_s()
+        return (self._in_phase_s() > limit_s and wall > limit_s) or wall > 3 * limit_s
 
     def _acks_since(self, command: int, t_wall: float):
         return [a for a in self.link.acks if a.command == command and a.t_wall >= t_wall]
@@ -117,7 +124,7 @@ class Mission:
         self.link.stop_streaming()
         if hasattr(self.clock, "forget"):
             self.clock.forget()
-        self.log("outcome", outcome=outcome.value, reason=reason, t=round(self.clock.now(), 3))
+        self.log("outcome", outcome=outcome.value, reason=reason, t_mission=round(self.clock.now(), 3))
         self.phase = DONE
 
     def _abort_with_hold(self, outcome: Outcome, reason: str, neutral: bool = True) -> None:
@@ -267,7 +274,7 @@ class Mission:
                 else:
                     self.link.arm(True)
                     self._enter(ARMING)
-            elif self._in_phase_s() > cfg.mode_timeout_s or self._phase_wall_s() > 3 * cfg.mode_timeout_s:
+            elif self._timed_out(cfg.mode_timeout_s):
                 self._finish(Outcome.REFUSED, f"OFFBOARD not shown by HEARTBEAT after {cfg.mode_timeout_s:g} s")
         elif self.phase == ARMING:
             refused = self._refusal(MAV_CMD_COMPONENT_ARM_DISARM)
@@ -276,7 +283,7 @@ class Mission:
             elif s.armed:
                 self.log("armed")
                 self._enter(CLIMB if self._needs_climb else FLY)
-            elif self._in_phase_s() > cfg.mode_timeout_s or self._phase_wall_s() > 3 * cfg.mode_timeout_s:
+            elif self._timed_out(cfg.mode_timeout_s):
                 self._finish(Outcome.REFUSED, "arm not shown by HEARTBEAT")
         elif self.phase == CLIMB:
             if np.linalg.norm(s.p_ned - self.target_ned) < cfg.climb_tol_m and \
@@ -308,12 +315,12 @@ class Mission:
             if s.mode != "OFFBOARD" and s.t_heartbeat_wall >= self._phase_wall:
                 self.report.hold_confirmed = s.mode == "AUTO.LOITER"
                 self._finish(*self._pending_outcome)
-            elif self._in_phase_s() > cfg.mode_timeout_s or self._phase_wall_s() > 3 * cfg.mode_timeout_s:
+            elif self._timed_out(cfg.mode_timeout_s):
                 self.report.hold_confirmed = False
                 self._finish(*self._pending_outcome)
         elif self.phase == LANDING:
             if (s.landed_state == LANDED_ON_GROUND and not s.armed) or \
-                    self._in_phase_s() > cfg.land_timeout_s or self._phase_wall_s() > 3 * cfg.land_timeout_s:
+                    self._timed_out(cfg.land_timeout_s):
                 landed = s.landed_state == LANDED_ON_GROUND
                 self._finish(Outcome.LANDED if landed else Outcome.TIMEOUT,
                              "landed" if landed else "landing not finished in time")
@@ -349,7 +356,7 @@ class Mission:
         if what == "law":
             flying = self._offboard_confirmed and s.armed and self.phase in (CLIMB, FLY, AT_GOAL)
             try:
-                tick = self.ctl.step(s.p_ned, s.v_ned, s.q_wxyz, self.target_ned, self.clock.dt, flying)
+                tick = self.ctl.step(s.p_ned, s.v_ned, s.q_wxyz, self.target_ned, self.clock.last_dt, flying)
             except ControlLawError as exc:
                 if self._offboard_confirmed:
                     self._abort_with_hold(Outcome.LAW_FAULT, f"control law: {exc}")

@@ -59,7 +59,7 @@ class SimProcess:
         while time.monotonic() < deadline:
             for line in list(self._lines):
                 doc = _json(line)
-                if doc is not None and "ready" in doc:
+                if doc is not None and _is_ready(doc):
                     self.ready = doc
                     return self
             if self.proc.poll() is not None:
@@ -91,11 +91,15 @@ class SimProcess:
         time.sleep(0.05)
         for line in reversed(self._lines):
             doc = _json(line)
-            if doc is not None and "ready" not in doc:
+            if doc is not None and not _is_ready(doc):
                 self.summary = doc
                 break
         self.proc = None
         return self.summary
+
+
+def _is_ready(doc: dict) -> bool:
+    return doc.get("event") == "ready" or "ready" in doc
 
 
 def _json(line: str):
