@@ -247,7 +247,7 @@ class Simulator:
             self.commander.setpoint_received(self.t_sim)
         if self.cfg.lockstep:
             target = min(max(self.t_sim, msg.time_boot_ms / 1000.0), self.t_sim + MAX_LOCKSTEP_ADVANCE_S)
-            while (self.n_steps + 1) * self.dt <= target + 1e-9:
+            while self.n_steps * self.dt < target - 1e-9:  # ends on the first step >= target
                 self.step()
             self.send_stream(link_name, "LOCAL_POSITION_NED")
             self.send_stream(link_name, "ATTITUDE_QUATERNION")
