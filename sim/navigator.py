@@ -54,10 +54,14 @@ class Navigator:
         self.hold_yaw = 0.0
         self.vel_int = np.zeros(3)
         self.rtl_phase = "climb"
+        self.target = np.zeros(3)
 
     def _enter(self, mode: str, p: np.ndarray, yaw: float) -> None:
+        after_takeoff = self.mode == "AUTO.TAKEOFF" and mode == "AUTO.LOITER"
+        target, vel_int = self.target, self.vel_int
         self.reset(mode)
-        self.hold_p = p.copy()
+        self.hold_p = target.copy() if after_takeoff else p.copy()   # Hold at the takeoff altitude
+        self.vel_int = vel_int if after_takeoff else self.vel_int
         self.hold_yaw = yaw
 
     def _velocity_control(self, v_sp, v, R, dt, hover):
@@ -100,6 +104,7 @@ class Navigator:
             target[2] = home_ned[2] - alt
             vz_lim = (float(self.params["MPC_TKO_SPEED"]), 1.5)
             done = abs(p[2] - target[2]) < 0.15 and abs(v[2]) < 0.3
+        self.target = target
         v_sp = POS_P * (target - p)
         if nav == "AUTO.LAND":
             v_sp[2] = 1.5 if (home_ned[2] - p[2]) > 10.0 else land_v

@@ -1,0 +1,102 @@
+"""Mode and command logic as PX4 v1.16 answers it (px4_reference/*_events.jsonl)."""
+from __future__ import annotations
+
+import math
+import struct
+import time
+
+from conftest import Streamer, free_udp_port
+
+from offboard import px4
+
+ARM, SET_MODE = 400, 176
+NaN = float("nan")
+
+
+def connect(start_sim, client_factory, *args):
+    port = free_udp_port()
+    c = client_factory(f"udpin:127.0.0.1:{port}")
+    sim = start_sim(*args, api_port=port)
+    c.wait_heartbeat()
+    return sim, c
+
+
+def test_offboard_accepted_disarmed_then_arming_refused(start_sim, client_factory):
+    sim, c = connect(start_sim, client_factory)
+    assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 0]
+    hb = c.fresh("HEARTBEAT", 3)
+    assert px4.mode_name(hb.custom_mode) == "OFFBOARD" and not px4.is_armed(hb.base_mode)
+    assert c.command(ARM, 1, NaN, NaN, NaN, NaN, NaN, NaN) == 1   # TEMPORARILY_REJECTED
+
+
+def test_offboard_refused_while_armed_without_stream(start_sim, client_factory):
+    sim, c = connect(start_sim, client_factory, "--airborne", "--start", "0", "0", "5")
+    hb = c.fresh("HEARTBEAT", 3)
+    assert px4.is_armed(hb.base_mode) and px4.mode_name(hb.custom_mode) == "AUTO.LOITER"
+    assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 1]
+    assert px4.mode_name(c.fresh("HEARTBEAT", 3).custom_mode) == "AUTO.LOITER"
+    # modes that need RC are refused in the air; in-air disarm needs the force magic
+    assert c.command(SET_MODE, *px4.do_set_mode_params("POSCTL"), acks=2) == [0, 1]
+    assert c.command(ARM, 0) == 1
+    with Streamer(c) as st:
+        st.set(thrust=0.49)
+        time.sleep(0.3)
+        assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 0]
+    assert c.command(ARM, 0, px4.FORCE_MAGIC) == 0
+
+
+def test_commands_answered_never_silent(start_sim, client_factory):
+    sim, c = connect(start_sim, client_factory)
+    assert c.command(183, 1, 1500) == 3                       # DO_SET_SERVO: UNSUPPORTED
+    assert c.command(512, 148, NaN, NaN, NaN, NaN, NaN, NaN) == 0   # REQUEST_MESSAGE AUTOPILOT_VERSION
+    av = c.recv("AUTOPILOT_VERSION", 3)
+    assert av is not None and av.capabilities & 16            # bytewise param encoding
+    assert c.command(512, 242) == 0
+    home = c.recv("HOME_POSITION", 3)
+    assert home is not None and abs(home.latitude / 1e7 - 47.397742) < 1e-3
+    c.m.mav.command_int_send(1, 1, 0, 21, 0, 0, NaN, NaN, NaN, NaN, 0, 0, NaN)  # NAV_LAND as COMMAND_INT
+    ack = c.recv("COMMAND_ACK", 3, cond=lambda m: m.command == 21)
+    assert ack is not None and ack.result == 0
+    c.m.mav.ping_send(12345, 7, 0, 0)
+    pong = c.recv("PING", 3)
+    assert pong is not None and (pong.seq, pong.target_system) == (7, 245)
+
+
+def test_params_bytewise(start_sim, client_factory):
+    sim, c = connect(start_sim, client_factory, "--param", "COM_OBL_RC_ACT=4")
+    c.m.mav.param_request_read_send(1, 1, b"COM_OBL_RC_ACT", -1)
+    pv = c.recv("PARAM_VALUE", 3, cond=lambda m: m.param_id == "COM_OBL_RC_ACT")
+    assert pv.param_type == 6
+    assert struct.unpack("<i", struct.pack("<f", pv.param_value))[0] == 4
+    c.m.mav.param_set_send(1, 1, b"COM_OF_LOSS_T", 2.5, 9)
+    pv = c.recv("PARAM_VALUE", 3, cond=lambda m: m.param_id == "COM_OF_LOSS_T")
+    assert math.isclose(pv.param_value, 2.5)
+    c.m.mav.param_set_send(1, 1, b"COM_OBL_RC_ACT", struct.unpack("<f", struct.pack("<i", 5))[0], 6)
+    pv = c.recv("PARAM_VALUE", 3, cond=lambda m: m.param_id == "COM_OBL_RC_ACT")
+    assert struct.unpack("<i", struct.pack("<f", pv.param_value))[0] == 5
+    c.m.mav.param_request_list_send(1, 1)
+    seen = set()
+    end = time.monotonic() + 5
+    while time.monotonic() < end and (not seen or len(seen) < pv.param_count):
+        m = c.recv("PARAM_VALUE", 1)
+        if m:
+            seen.add(m.param_id)
+    assert len(seen) == pv.param_count and "MPC_THR_HOVER" in seen
+
+
+def test_auto_disarm_without_takeoff(start_sim, client_factory):
+    sim, c = connect(start_sim, client_factory, "--param", "COM_DISARM_PRFLT=1.5")
+    assert c.command(ARM, 1) == 0                               # Hold on the ground
+    assert px4.is_armed(c.fresh("HEARTBEAT", 3).base_mode)
+    off = c.recv("HEARTBEAT", 5, cond=lambda m: not px4.is_armed(m.base_mode))
+    assert off is not None
+
+
+def test_takeoff_then_hold(start_sim, client_factory):
+    sim, c = connect(start_sim, client_factory, "--param", "MIS_TAKEOFF_ALT=2.0")
+    assert c.command(22, NaN, NaN, NaN, NaN, NaN, NaN, NaN) == 0
+    assert c.command(ARM, 1) == 0
+    lp = c.recv("LOCAL_POSITION_NED", 10, cond=lambda m: m.z < -1.9)
+    assert lp is not None
+    hold = c.recv("HEARTBEAT", 6, cond=lambda m: px4.mode_name(m.custom_mode) == "AUTO.LOITER")
+    assert hold is not None and abs(c.fresh("LOCAL_POSITION_NED", 2).z + 2.0) < 0.3
