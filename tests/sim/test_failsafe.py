@@ -1,0 +1,94 @@
+"""Offboard-loss failsafe like PX4 v1.16 (px4_reference/ofloss*): onset after COM_OF_LOSS_T,
+emergency descent at MPC_LAND_SPEED with the defaults (no RC), or COM_OBL_RC_ACT's Hold/Return/Land."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from conftest import Streamer, free_udp_port
+
+from offboard import px4
+
+ARM, SET_MODE = 400, 176
+
+
+def airborne_offboard(start_sim, client_factory, *args, start=("0", "0", "3")):
+    port = free_udp_port()
+    c = client_factory(f"udpin:127.0.0.1:{port}")
+    sim = start_sim("--airborne", "--start", *start, *args, api_port=port)
+    c.wait_heartbeat()
+    st = Streamer(c).__enter__()
+    st.set(thrust=0.49)
+    time.sleep(0.4)
+    assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 0]
+    time.sleep(0.5)
+    return sim, c, st
+
+
+def failsafe_onset(c, st):
+    """Stop the stream; return (seconds from the last setpoint to the failsafe report, text)."""
+    st.stop()
+    t_last = st.last_sent
+    msg = c.recv("STATUSTEXT", 3.0, cond=lambda m: "Failsafe" in m.text)
+    assert msg is not None, "no failsafe report"
+    return time.monotonic() - t_last, msg.text
+
+
+def test_offboard_loss_default_descends_lands_disarms(start_sim, client_factory):
+    sim, c, st = airborne_offboard(start_sim, client_factory)
+    onset, text = failsafe_onset(c, st)
+    assert 0.8 <= onset <= 1.2 + 0.05, onset        # COM_OF_LOSS_T 1 s +- 0.2 s (+ loopback)
+    hb = c.fresh("HEARTBEAT", 2.5)
+    assert px4.mode_name(hb.custom_mode) == "POSCTL" and hb.system_status == 5
+    # resuming setpoints does not bring OFFBOARD back
+    for _ in range(20):
+        c.setpoint(thrust=0.6)
+        time.sleep(0.02)
+    vz = []
+    end = time.monotonic() + 12
+    landed = None
+    while time.monotonic() < end:
+        m = c.recv(["LOCAL_POSITION_NED", "EXTENDED_SYS_STATE"], 1.0)
+        if m is None:
+            continue
+        if m.get_type() == "LOCAL_POSITION_NED" and m.z < -0.4:
+            vz.append(m.vz)
+        if m.get_type() == "EXTENDED_SYS_STATE" and m.landed_state == 1:
+            landed = m
+            break
+    assert landed is not None, "never landed"
+    steady = np.array(vz[len(vz) // 4:])
+    assert abs(float(np.mean(steady)) - 0.7) <= 0.15, np.mean(steady)
+    hb = c.recv("HEARTBEAT", 5, cond=lambda m: not px4.is_armed(m.base_mode))
+    assert hb is not None, "no auto-disarm"
+    assert px4.mode_name(hb.custom_mode) == "OFFBOARD"   # as recorded after the disarm
+
+
+@pytest.mark.parametrize("action,mode", [(5, "AUTO.LOITER"), (4, "AUTO.LAND"), (3, "AUTO.RTL")])
+def test_offboard_loss_configured_action(action, mode, start_sim, client_factory):
+    args = ["--param", f"COM_OBL_RC_ACT={action}", "--param", "RTL_RETURN_ALT=3"]
+    sim, c, st = airborne_offboard(start_sim, client_factory, *args, start=("4", "3", "3"))
+    if action == 3:   # drift away from home (ground below the start) so Return must fly back
+        st.set(q=-0.6, thrust=0.5)
+        time.sleep(0.4)
+        st.set(q=0.6)
+        time.sleep(0.4)
+        st.set(q=0.0, thrust=0.49)
+        time.sleep(0.5)
+        assert abs(c.fresh("LOCAL_POSITION_NED", 2).x - 3.0) > 0.5
+    onset, _ = failsafe_onset(c, st)
+    assert 0.8 <= onset <= 1.25
+    hb = c.fresh("HEARTBEAT", 2.5)
+    assert px4.mode_name(hb.custom_mode) == mode
+    if action == 5:
+        z0 = c.fresh("LOCAL_POSITION_NED", 2).z
+        time.sleep(2.0)
+        assert abs(c.fresh("LOCAL_POSITION_NED", 2).z - z0) < 0.3
+        return
+    landed = c.recv("EXTENDED_SYS_STATE", 20, cond=lambda m: m.landed_state == 1)
+    assert landed is not None
+    lp = c.fresh("LOCAL_POSITION_NED", 2)
+    if action == 3:
+        assert np.hypot(lp.x - 3.0, lp.y - 4.0) < 1.0, (lp.x, lp.y)   # home: below the ENU start
+    assert c.recv("HEARTBEAT", 6, cond=lambda m: not px4.is_armed(m.base_mode)) is not None
