@@ -15,3 +15,4 @@ k_d: 10.0     # 1/m. Detection sigmoid steepness: the gain ramps in over ~0.5 m 
 k_e: 5.0      # s/m^2. Side-sign sigmoid: saturates once |a.(v x d)| > ~1 m^2/s (1 m/s at 1 m)
 rd: 3.0       # m. Detection radius from the obstacle surface (paper: 3 m)
 u_floor_frac: 0.2   # Floor of u in omega = e x c / u, fraction of m g (RATE_LOOP_NOTES: 0.2 m g)
+sphere_ramp: true   # Smooth the paper's hard switch at |v| = delta (E4): arriving at the goal the speed crosses delta with canopies in range, and the hard switch steps V2 up (by 2.6e-7 in seed 6)

@@ -12,12 +12,21 @@ class Lockstep:
     def __init__(self, client):
         self.c = client
         self.t_ms = 0
+        self.last = {}                    # latest message of each type seen while stepping
+        self.by_time = {}                 # (type, time_boot_ms) -> message
+
+    def _note(self, m):
+        self.last[m.get_type()] = m
+        if hasattr(m, "time_boot_ms"):
+            self.by_time[(m.get_type(), m.time_boot_ms)] = m
 
     def send(self, t_ms: int, p=0.0, q=0.0, r=0.0, thrust=0.0, type_mask=128):
         """Send one setpoint stamped t_ms and wait until the simulator reports that time."""
         self.c.setpoint(p, q, r, thrust, time_boot_ms=t_ms, type_mask=type_mask)
         target = min(t_ms, self.t_ms + 100)
-        msg = self.c.recv("ATTITUDE_QUATERNION", 5.0, cond=lambda m: m.time_boot_ms >= target)
+        types = ["ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "ATTITUDE", "ODOMETRY"]
+        msg = self.c.recv(types, 5.0, cond=lambda m: self._note(m) or (
+            m.get_type() == "ATTITUDE_QUATERNION" and m.time_boot_ms >= target))
         assert msg is not None, f"no step-done ATTITUDE_QUATERNION for t={t_ms} ms"
         self.t_ms = max(self.t_ms, msg.time_boot_ms)
         return msg

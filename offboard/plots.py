@@ -1,0 +1,86 @@
+"""Figures like the paper's: Fig. 1 (3D trajectory among the obstacles, and a top view) and
+Figs. 2-3 (position, velocity, torques, thrust, V and its derivative against time)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def _obstacles_map_frame(m):
+    """Cylinders (point, axis, radius) and spheres (centre, radius) in the map's frame."""
+    cyl = [(m.to_map_frame(o), m.to_map_frame(a), r)
+           for o, a, r in zip(m.cyl_point_ned, m.cyl_axis_ned, m.cyl_radius)]
+    sph = [(m.to_map_frame(c), r) for c, r in zip(m.sph_center_ned, m.sph_radius)]
+    return cyl, sph
+
+
+def trajectory_figure(path, m, p_map, start, goal, title: str) -> None:
+    """3D view and top view of the path among the obstacles (map frame)."""
+    cyl, sph = _obstacles_map_frame(m)
+    fig = plt.figure(figsize=(13, 6))
+    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    lo = np.minimum(p_map.min(0), np.minimum(start, goal)) - 2.0
+    hi = np.maximum(p_map.max(0), np.maximum(start, goal)) + 2.0
+    zlo, zhi = min(lo[2], 0.0), hi[2] + 3.0
+    uu, vv = np.mgrid[0:2 * np.pi:16j, 0:np.pi:9j]
+    for o, a, r in cyl:
+        tt = np.linspace(-30, 30, 2)
+        # draw the part of the infinite cylinder inside the view box (axis roughly vertical)
+        th = np.linspace(0, 2 * np.pi, 16)
+        n1 = np.cross(a, [1.0, 0, 0] if abs(a[0]) < 0.9 else [0, 1.0, 0])
+        n1 /= np.linalg.norm(n1)
+        n2 = np.cross(a, n1)
+        s = (np.array([zlo, zhi]) - o[2]) / a[2] if abs(a[2]) > 1e-6 else tt
+        ring = o + r * (np.outer(np.cos(th), n1) + np.outer(np.sin(th), n2))
+        X = np.stack([ring[:, 0] + s[0] * a[0], ring[:, 0] + s[1] * a[0]])
+        Y = np.stack([ring[:, 1] + s[0] * a[1], ring[:, 1] + s[1] * a[1]])
+        Zs = np.stack([ring[:, 2] + s[0] * a[2], ring[:, 2] + s[1] * a[2]])
+        ax.plot_surface(X, Y, Zs, color="saddlebrown", alpha=0.6, linewidth=0)
+    for c, r in sph:
+        ax.plot_surface(c[0] + r * np.cos(uu) * np.sin(vv), c[1] + r * np.sin(uu) * np.sin(vv),
+                        c[2] + r * np.cos(vv), color="forestgreen" if cyl else "gray",
+                        alpha=0.35, linewidth=0)
+    ax.plot(*p_map.T, color="tab:blue", lw=2, label="trajectory")
+    ax.scatter(*start, color="k", marker="o", s=30, label="start")
+    ax.scatter(*goal, color="r", marker="*", s=120, label="goal")
+    ax.set_xlim(lo[0], hi[0]), ax.set_ylim(lo[1], hi[1]), ax.set_zlim(zlo, zhi)
+    ax.set_xlabel(f"x ({m.frame}) [m]"), ax.set_ylabel("y [m]"), ax.set_zlabel("z [m]")
+    ax.set_title(f"{title}: 3D view"), ax.legend(loc="upper left")
+    ax2 = fig.add_subplot(1, 2, 2)
+    for o, a, r in cyl:
+        ax2.add_patch(plt.Circle((o[0], o[1]), r, color="saddlebrown"))
+    for c, r in sph:
+        ax2.add_patch(plt.Circle((c[0], c[1]), r, fill=False, ls="--",
+                                 color="forestgreen" if cyl else "gray"))
+    ax2.plot(p_map[:, 0], p_map[:, 1], color="tab:blue", lw=2)
+    ax2.plot(*start[:2], "ko"), ax2.plot(*goal[:2], "r*", ms=14)
+    ax2.set_aspect("equal"), ax2.set_xlim(lo[0], hi[0]), ax2.set_ylim(lo[1], hi[1])
+    ax2.set_xlabel("x [m]"), ax2.set_ylabel("y [m]"), ax2.grid(alpha=0.3)
+    ax2.set_title("top view (trunks solid, canopies dashed)" if cyl else "top view (spheres dashed)")
+    fig.tight_layout()
+    fig.savefig(Path(path), dpi=90)
+    plt.close(fig)
+
+
+def states_figure(path, t, p_map, v_map, tau, u, V, Vdot, title: str, vname: str = "V2") -> None:
+    """Position, velocity, torques, thrust, V and dV/dt against time."""
+    fig, axs = plt.subplots(3, 2, figsize=(12, 9), sharex=True)
+    panels = [(p_map, "position [m]", ["x", "y", "z"]), (v_map, "velocity [m/s]", ["vx", "vy", "vz"]),
+              (tau, "torque [N m] (body FRD)", ["tau_x", "tau_y", "tau_z"]), (u[:, None], "thrust u [N]", ["u"]),
+              (V[:, None], vname, [vname]), (Vdot[:, None], f"d{vname}/dt (predicted)", [f"{vname}dot"])]
+    for ax, (y, label, names) in zip(axs.flat, panels):
+        for k in range(y.shape[1]):
+            ax.plot(t, y[:, k], label=names[k])
+        ax.set_ylabel(label), ax.grid(alpha=0.3)
+        if y.shape[1] > 1:
+            ax.legend(loc="best", fontsize=8)
+    axs[-1, 0].set_xlabel("t [s]"), axs[-1, 1].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(Path(path), dpi=90)
+    plt.close(fig)

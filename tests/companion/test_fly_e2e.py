@@ -1,0 +1,86 @@
+"""End to end: `offboard fly` and the simulator as separate processes over UDP loopback."""
+import json
+
+import numpy as np
+import pytest
+
+from harness import CONFIGS, Sim, assert_setpoints_clean, companion, truth_clearance
+
+FOREST = CONFIGS / "scenarios" / "forest.yaml"
+DEBRIS = CONFIGS / "scenarios" / "debris.yaml"
+SIH = CONFIGS / "vehicles" / "px4_sih_quadx.yaml"
+SIH_GAINS = CONFIGS / "gains" / "sih_rate.yaml"
+
+
+def fly(tmp_path, sim, *args, timeout_s=240):
+    summary = tmp_path / "summary.json"
+    log = tmp_path / "log.csv"
+    c = companion("fly", "--connect", sim.connect, "--summary", summary, "--log", log, "--quiet", *args)
+    try:
+        rc = c.wait(timeout_s)
+    finally:
+        c.kill()
+    sim_summary = sim.stop()
+    assert summary.exists(), "".join(c.err[-20:])
+    return rc, json.loads(summary.read_text()), sim_summary, log
+
+
+def check_flight(rc, s, sim_summary, sim, map_path, vehicle):
+    assert rc == 0 and s["outcome"] == "reached" and s["reached"], s
+    assert sim_summary["collisions"] == 0
+    assert truth_clearance(sim.truth_rows(), map_path) > 0.0
+    assert_setpoints_clean(sim_summary, vehicle)
+
+
+@pytest.mark.parametrize("vehicle, gains", [
+    ("paper_quadrotor", CONFIGS / "gains" / "forest_rate.yaml"),
+    ("px4_sih_quadx", SIH_GAINS),
+])
+def test_forest_lockstep(tmp_path, vehicle, gains):
+    vfile = CONFIGS / "vehicles" / f"{vehicle}.yaml"
+    sim = Sim(tmp_path, CONFIGS / "maps" / "forest.yaml", vfile, [-20, -20, 1], lockstep=True)
+    try:
+        rc, s, ss, _ = fly(tmp_path, sim, "--scenario", FOREST, "--vehicle", vfile, "--gains", gains,
+                           "--lockstep", "--lockstep-tolerance-ms", sim.tolerance_ms)
+    finally:
+        sim.proc.kill()
+    check_flight(rc, s, ss, sim, CONFIGS / "maps" / "forest.yaml", vfile)
+
+
+def test_debris_lockstep(tmp_path):
+    vfile = CONFIGS / "vehicles" / "nanosat.yaml"
+    sim = Sim(tmp_path, CONFIGS / "maps" / "debris.yaml", vfile, [-8.5, -8.5, 0.5], lockstep=True)
+    try:
+        rc, s, ss, _ = fly(tmp_path, sim, "--scenario", DEBRIS, "--rate", "20", "--lockstep",
+                           "--lockstep-tolerance-ms", sim.tolerance_ms, "--pos-tol", "0.2",
+                           "--vel-tol", "0.05")
+    finally:
+        sim.proc.kill()
+    check_flight(rc, s, ss, sim, CONFIGS / "maps" / "debris.yaml", vfile)
+
+
+@pytest.mark.parametrize("backend", ["pymavlink", "mavsdk"])
+def test_forest_realtime_100hz(tmp_path, backend):
+    sim = Sim(tmp_path, CONFIGS / "maps" / "forest.yaml", SIH, [-20, -20, 1], lockstep=False)
+    try:
+        rc, s, ss, _ = fly(tmp_path, sim, "--scenario", FOREST, "--vehicle", SIH, "--gains", SIH_GAINS,
+                           "--rate", "100", "--backend", backend)
+    finally:
+        sim.proc.kill()
+    check_flight(rc, s, ss, sim, CONFIGS / "maps" / "forest.yaml", SIH)
+
+
+def test_bundled_simulator_default_path(tmp_path):
+    """No --connect: the companion starts the simulator itself and reports its collisions."""
+    summary, truth = tmp_path / "s.json", tmp_path / "truth.csv"
+    c = companion("fly", "--map", CONFIGS / "maps" / "forest.yaml", "--start", -20, -20, 1,
+                  "--goal", -18, -20, 3, "--summary", summary, "--sim-truth-log", truth, "--quiet",
+                  "--plot", tmp_path / "plots")
+    try:
+        rc = c.wait(120)
+    finally:
+        c.kill()
+    s = json.loads(summary.read_text())
+    assert rc == 0 and s["reached"] and s["collisions"] == 0, s
+    assert s["lockstep"] is True and s["sim"]["event"] == "exit"
+    assert (tmp_path / "plots" / "lyapunov.png").exists()
