@@ -21,15 +21,21 @@ class Lockstep:
             self.by_time[(m.get_type(), m.time_boot_ms)] = m
 
     def send(self, t_ms: int, p=0.0, q=0.0, r=0.0, thrust=0.0, type_mask=128):
-        """Send one setpoint stamped t_ms and wait until the simulator reports that time."""
+        """Send one setpoint stamped t_ms; wait for LOCAL_POSITION_NED and ATTITUDE_QUATERNION at >= t_ms."""
         self.c.setpoint(p, q, r, thrust, time_boot_ms=t_ms, type_mask=type_mask)
         target = min(t_ms, self.t_ms + 100)
         types = ["ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "ATTITUDE", "ODOMETRY"]
-        msg = self.c.recv(types, 5.0, cond=lambda m: self._note(m) or (
-            m.get_type() == "ATTITUDE_QUATERNION" and m.time_boot_ms >= target))
+
+        def done(m):
+            self._note(m)
+            lp, aq = self.last.get("LOCAL_POSITION_NED"), self.last.get("ATTITUDE_QUATERNION")
+            return lp is not None and aq is not None and min(lp.time_boot_ms, aq.time_boot_ms) >= target
+
+        msg = self.c.recv(types, 5.0, cond=done)
         assert msg is not None, f"no step-done ATTITUDE_QUATERNION for t={t_ms} ms"
-        self.t_ms = max(self.t_ms, msg.time_boot_ms)
-        return msg
+        aq = self.last["ATTITUDE_QUATERNION"]
+        self.t_ms = max(self.t_ms, min(aq.time_boot_ms, self.last["LOCAL_POSITION_NED"].time_boot_ms))
+        return aq
 
     def hold(self, seconds: float, dt_ms: int = 20, **sp):
         end = self.t_ms + int(round(seconds * 1000))
