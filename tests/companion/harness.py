@@ -141,6 +141,11 @@ class Gcs:
         assert m is not None, "no heartbeat on the GCS link"
         return m
 
+    def drain(self) -> None:
+        """Drop what is queued, so the next message is a fresh one."""
+        while self.c.recv_msg() is not None:
+            pass
+
     def mode(self, timeout_s=3.0) -> str:
         from offboard import px4
         return px4.mode_name(self.wait_heartbeat(timeout_s).custom_mode)

@@ -74,8 +74,11 @@ def test_companion_killed_mid_flight_failsafe_then_daemon_resumes(tmp_path):
         assert client(addr, "goto", -17, -20, 3)["ok"]
         wait_status(addr, lambda s: s.get("phase") == "fly", 30)
         time.sleep(1.0)
+        gcs.drain()
+        assert gcs.mode() == "OFFBOARD"
         d.kill()                                  # SIGKILL: no goodbye
         t_kill = time.monotonic()
+        gcs.drain()
         mode, t_fs = "OFFBOARD", None
         while time.monotonic() - t_kill < 6.0:
             mode = gcs.mode()
@@ -83,6 +86,7 @@ def test_companion_killed_mid_flight_failsafe_then_daemon_resumes(tmp_path):
                 t_fs = time.monotonic()
                 break
         assert t_fs is not None, "no failsafe after the companion died"
+        print(f"failsafe seen {t_fs - t_kill:.2f} s after the kill")
         # COM_OF_LOSS_T = 1 s, plus up to 1 s until the next 1 Hz heartbeat
         assert 0.9 <= t_fs - t_kill <= 3.5, t_fs - t_kill
         d2, addr2 = start_daemon(sim)
@@ -114,6 +118,7 @@ def test_pilot_takeover_stops_streaming_and_reports_override(tmp_path):
         end = time.monotonic() + 30
         while time.monotonic() < end and gcs.mode() != "OFFBOARD":
             pass
+        gcs.drain()
         time.sleep(2.0)
         gcs.set_mode("AUTO.LOITER")               # the pilot's ground station takes over
         rc = c.wait(30)
