@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -107,4 +108,4 @@ class Fields:
 def resolve(base_file: str | Path, rel: str) -> Path:
     """A path in a config file, relative to that file's folder."""
     p = Path(rel)
-    return p if p.is_absolute() else (Path(base_file).parent / p)
+    return p if p.is_absolute() else Path(os.path.normpath(Path(base_file).parent / p))
