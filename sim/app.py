@@ -269,7 +269,9 @@ class Simulator:
                 "thrust_outside_vehicle_limits": s.thrust_outside_vehicle_limits,
                 "max_abs_rate_radps": [round(x, 6) for x in s.max_abs_rate],
                 "datagrams": sum(lk.rx_datagrams for lk in self.links.values()),
-                "bad_datagrams": sum(lk.rx_bad for lk in self.links.values())}
+                "bad_datagrams": sum(lk.rx_bad for lk in self.links.values()),
+                "send_errors": sum(lk.tx_errors for lk in self.links.values()),
+                "peers": {n: [list(a) for a in lk.peers] for n, lk in self.links.items()}}
 
     def run(self) -> None:
         print(self.ready_line(), flush=True)

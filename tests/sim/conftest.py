@@ -104,6 +104,7 @@ class Client:
 
     def __init__(self, url: str):
         self.m = mavutil.mavlink_connection(url, source_system=245, source_component=190, dialect="common")
+        self.m.port.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 22)
         self.t0 = time.monotonic()
 
     def close(self):
@@ -137,6 +138,7 @@ class Client:
 
     def command(self, command: int, *params, timeout: float = 3.0, acks: int = 1):
         p = list(params) + [0.0] * (7 - len(params))
+        self.drain()  # a full socket buffer would drop the ACK
         self.m.mav.command_long_send(1, 1, command, 0, *p)
         out = []
         for _ in range(acks):
