@@ -42,6 +42,10 @@ def reproduce_one(scenario_path: Path, out_dir: Path, plots: bool = True) -> dic
         "min_clearance": float(clearance.min()), "failure": tr.failure,
         "dt_s": sc.reproduce.dt_s, "steps": int(len(tr.t)),
         "V2_start": float(tr.V2[0]), "min_Vdot2": float(tr.Vdot2.min()),
+        "kobs": sc.reproduce.gains.kobs,
+        # the appendix's sufficient condition, for general m (IMPLEMENTER_NOTES): not the default
+        "kobs_appendix_bound": float(np.pi * np.exp(sc.reproduce.gains.katt)
+                                     * np.sqrt(2.0 * sc.reproduce.vehicle.mass_kg * tr.V2[0])),
         "max_V2_step_increase": float(dV.max()) if len(dV) else 0.0,
         "thrust_min_n": float(tr.u.min()), "thrust_max_n": float(tr.u.max()),
         "max_abs_torque_nm": np.abs(tr.tau_frd).max(axis=0).tolist(),
@@ -81,7 +85,8 @@ def main(argv: list[str] | None = None) -> int:
         t = f"{r['time_to_goal']:.1f} s" if r["time_to_goal"] is not None else "not reached"
         print(f"{Path(s).stem}: reached={r['reached']} time_to_goal={t} "
               f"min_clearance={r['min_clearance']:.3f} m V2(0)={r['V2_start']:.4g} "
-              f"min dV2/dt={r['min_Vdot2']:.4g} thrust {r['thrust_min_n']:.3g}-{r['thrust_max_n']:.3g} N")
+              f"min dV2/dt={r['min_Vdot2']:.4g} thrust {r['thrust_min_n']:.3g}-{r['thrust_max_n']:.3g} N "
+              f"kobs={r['kobs']:.3g} (appendix bound {r['kobs_appendix_bound']:.3g})")
     print(f"wrote {args.out}/")
     return 0 if ok else 1
 
