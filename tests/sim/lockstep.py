@@ -14,8 +14,11 @@ class Lockstep:
         self.t_ms = 0
         self.last = {}                    # latest message of each type seen while stepping
         self.by_time = {}                 # (type, time_boot_ms) -> message
+        self.texts = []                   # STATUSTEXTs seen while stepping
 
     def _note(self, m):
+        if m.get_type() == "STATUSTEXT":
+            self.texts.append(m.text)
         self.last[m.get_type()] = m
         if hasattr(m, "time_boot_ms"):
             self.by_time[(m.get_type(), m.time_boot_ms)] = m
@@ -24,7 +27,7 @@ class Lockstep:
         """Send one setpoint stamped t_ms; wait for LOCAL_POSITION_NED and ATTITUDE_QUATERNION at >= t_ms."""
         self.c.setpoint(p, q, r, thrust, time_boot_ms=t_ms, type_mask=type_mask)
         target = min(t_ms, self.t_ms + 100)
-        types = ["ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "ATTITUDE", "ODOMETRY"]
+        types = ["ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "ATTITUDE", "ODOMETRY", "STATUSTEXT"]
 
         def done(m):
             self._note(m)
