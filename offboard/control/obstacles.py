@@ -15,6 +15,7 @@ import numpy as np
 
 from .errors import InsideObstacleError
 from .kernels import gyro_kernel
+from .spatial import SpatialIndex, brute_force_nearby
 from .jets import jcross, jdot, jexp, jfun, jmul, jrecip, jscale, jsigmoid, jsqrt
 
 # Obstacles farther than rd + SKIP_SIGMOID_UNITS / k_d from their surface contribute below
@@ -52,6 +53,15 @@ class ObstacleSet:
         self.cyl_radius = np.asarray(cyl_radius, float).reshape(-1)
         self.sph_center = np.asarray(sph_center, float).reshape(-1, 3)
         self.sph_radius = np.asarray(sph_radius, float).reshape(-1)
+        self.rebuild_index()
+
+    def rebuild_index(self) -> None:
+        """(Re)build the spatial index from the arrays (done by the constructor; call it again
+        only if the arrays were changed in place). A map reload builds a new ObstacleSet."""
+        for name in ("cyl_point", "cyl_axis", "cyl_radius", "sph_center", "sph_radius"):
+            setattr(self, name, np.ascontiguousarray(getattr(self, name), dtype=float))
+        self.index = SpatialIndex(self.cyl_point, self.cyl_axis, self.cyl_radius,
+                                  self.sph_center, self.sph_radius)
 
     @classmethod
     def from_map(cls, m) -> "ObstacleSet":
@@ -67,15 +77,17 @@ class ObstacleSet:
         return len(self.cyl_radius) + len(self.sph_radius)
 
     def nearby(self, p_ned: np.ndarray, surface_range: float):
-        """Indices of cylinders and spheres whose surface is within `surface_range` of p, and
-        the surface distances of those (brute force; a spatial index can replace this)."""
-        d = self.cyl_point - p_ned
-        d -= np.sum(d * self.cyl_axis, axis=1, keepdims=True) * self.cyl_axis
-        c_cyl = np.sqrt(np.sum(d * d, axis=1)) - self.cyl_radius
-        c_sph = np.sqrt(np.sum((self.sph_center - p_ned) ** 2, axis=1)) - self.sph_radius
-        ic = np.nonzero(c_cyl <= surface_range)[0]
-        isp = np.nonzero(c_sph <= surface_range)[0]
-        return ic, isp, c_cyl[ic], c_sph[isp]
+        """Indices (ascending) of cylinders and spheres whose surface is within `surface_range`
+        of p, and the surface distances of those: (ic, isp, c_cyl, c_sph).
+
+        Through the spatial index (`spatial.py`): the cost grows with the obstacles near p, not
+        with the map; the result is exactly `nearby_brute_force`'s."""
+        return self.index.query(p_ned, surface_range)
+
+    def nearby_brute_force(self, p_ned: np.ndarray, surface_range: float):
+        """The reference of `nearby`: every obstacle tested (numpy)."""
+        return brute_force_nearby(self.cyl_point, self.cyl_axis, self.cyl_radius, self.sph_center,
+                                  self.sph_radius, np.asarray(p_ned, float), surface_range)
 
 
 def _k2(rho: np.ndarray, r: np.ndarray, op: ObstacleParams) -> np.ndarray:
