@@ -60,8 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--connect", help="autopilot URL (udpin://0.0.0.0:14540 ...); none: bundled simulator")
     f.add_argument("--lockstep", action="store_true", help="with --connect: the simulator runs lockstep")
     f.add_argument("--lockstep-tolerance-ms", type=_float,
-                   help="accept a lockstep step ending this short of its stamp (default: the bundled "
-                        "simulator's physics step, else 0)")
+                   help="accept a lockstep step ending this short of its stamp (default 0)")
     f.add_argument("--realtime", action="store_true", help="bundled simulator in real time (default lockstep)")
     f.add_argument("--airborne", action="store_true", help="bundled simulator starts hovering at --start")
     f.add_argument("--land", action="store_true", help="land at the goal instead of holding")

@@ -7,6 +7,7 @@ for LOCAL_POSITION_NED and ATTITUDE_QUATERNION stamped at/after it, re-send on a
 """
 from __future__ import annotations
 
+import math
 import time
 
 
@@ -74,7 +75,10 @@ class LockstepClock:
         return t if t > float("-inf") else 0.0
 
     def _target_ms(self) -> int:
-        return int(round((self.now() + self.dt) * 1000.0))
+        """The next instant on the control grid k/rate after now (a simulator that ends on the
+        first physics step at/after the stamp may overshoot it: the grid keeps the mean rate)."""
+        k = math.floor(self.now() / self.dt + 1e-6) + 1
+        return int(round(k * self.dt * 1000.0))
 
     def send(self, sp) -> None:
         stamp = self._target_ms()

@@ -172,11 +172,7 @@ def run_fly(a, log) -> int:
 
 
 def _lockstep_tolerance_ms(a, sim) -> float:
-    if a.lockstep_tolerance_ms is not None:
-        return a.lockstep_tolerance_ms
-    if sim is not None and sim.ready and "physics_dt_s" in sim.ready:
-        return 1000.0 * float(sim.ready["physics_dt_s"])
-    return 0.0
+    return a.lockstep_tolerance_ms if a.lockstep_tolerance_ms is not None else 0.0
 
 
 def _collisions(simsum):

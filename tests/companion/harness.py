@@ -98,8 +98,9 @@ class Proc:
 class Sim:
     """The bundled simulator with its API link on `api_port` and a GCS link for the test."""
 
-    def __init__(self, tmp: Path, map_path, vehicle: str, start, lockstep: bool, airborne=False, params=()):
-        self.api_port, self.gcs_port = free_udp_port(), free_udp_port()
+    def __init__(self, tmp: Path, map_path, vehicle: str, start, lockstep: bool, airborne=False, params=(),
+                 api_port=None):
+        self.api_port, self.gcs_port = api_port or free_udp_port(), free_udp_port()
         self.truth = tmp / f"truth-{self.api_port}.csv"
         args = [PY, "-m", "sim", "--api-port", self.api_port, "--api-listen", free_udp_port(),
                 "--gcs-port", self.gcs_port, "--gcs-listen", free_udp_port(), "--map", map_path,
@@ -115,10 +116,6 @@ class Sim:
     @property
     def connect(self) -> str:
         return f"udpin://127.0.0.1:{self.api_port}"
-
-    @property
-    def tolerance_ms(self) -> str:
-        return f"{1000 * self.ready['physics_dt_s']:g}"
 
     def stop(self) -> dict:
         self.proc.stop()

@@ -42,7 +42,7 @@ def test_daemon_goal_then_a_second_goal_mid_flight(tmp_path):
     sim = Sim(tmp_path, FOREST_MAP, SIH, [-20, -20, 1], lockstep=True)
     d = None
     try:
-        d, addr = start_daemon(sim, "--lockstep", "--lockstep-tolerance-ms", sim.tolerance_ms)
+        d, addr = start_daemon(sim, "--lockstep")
         wait_status(addr, lambda s: s.get("phase") == "idle", 10)
         assert client(addr, "goto", -14, -20, 3)["ok"]
         st = wait_status(addr, lambda s: s.get("phase") == "fly" and s["distance_m"] < 5.0, 60)
@@ -111,7 +111,7 @@ def test_pilot_takeover_stops_streaming_and_reports_override(tmp_path):
     sim = Sim(tmp_path, FOREST_MAP, SIH, [-20, -20, 1], lockstep=True)
     gcs = Gcs(sim.gcs_port)
     log, summary = tmp_path / "log.csv", tmp_path / "s.json"
-    c = companion("fly", "--connect", sim.connect, "--lockstep", "--lockstep-tolerance-ms", sim.tolerance_ms,
+    c = companion("fly", "--connect", sim.connect, "--lockstep",
                   "--map", FOREST_MAP, "--vehicle", SIH, "--start", -20, -20, 1, "--goal", 0, 0, 5,
                   "--log", log, "--summary", summary, "--quiet")
     try:
