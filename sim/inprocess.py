@@ -5,12 +5,13 @@ files. The vehicle starts at rest at the start point, level, with u = m g (hover
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from offboard.control import ControlLawError, InsideObstacleError, LawParams, ObstacleSet, torque_command
-from sim.dynamics import RigidBodyState, reorthonormalize, step_semi_implicit
+from sim.dynamics import RigidBodyState, _step_arrays, reorthonormalize, step_semi_implicit  # noqa: F401
 
 
 @dataclass
@@ -31,7 +32,49 @@ class Trace:
 
 def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: float,
         t_max: float, pos_tol: float = 0.1, vel_tol: float = 0.05) -> Trace:
-    """Fly from rest at the start to the goal; stop when within tolerances or at t_max."""
+    """Fly from rest at the start to the goal; stop when within tolerances or at t_max.
+
+    Steps with the compiled `sim.dynamics._step_arrays` (the numpy `step_semi_implicit`'s
+    arithmetic; tests/bench/test_fast_stepper.py holds a full forest run equal to 1e-12)."""
+    m = params.mass
+    u0 = float(np.linalg.norm(params.f0_ned))
+    p, v, R, w = np.asarray(p_start_ned, float).copy(), np.zeros(3), np.eye(3), np.zeros(3)
+    u, ud = u0, 0.0
+    goal = np.asarray(p_goal_ned, float)
+    J, e, f0, c_d = (np.asarray(params.J, float), np.asarray(params.e, float),
+                     np.asarray(params.f0_ned, float), float(params.c_drag))
+    n_max = int(np.ceil(t_max / dt)) + 1
+    T, P, V, U = np.empty(n_max), np.empty((n_max, 3)), np.empty((n_max, 3)), np.empty(n_max)
+    TAU, V2, VD = np.empty((n_max, 3)), np.empty(n_max), np.empty(n_max)
+    reached, t_goal, failure, k = False, None, None, 0
+    for k in range(n_max):
+        try:
+            cmd = torque_command(p, v, R, w, u, ud, goal, params, obstacles)
+        except InsideObstacleError as exc:
+            failure = f"collision: {exc}"
+            break
+        except ControlLawError as exc:
+            failure = f"control law: {exc}"
+            break
+        T[k], P[k], V[k], U[k] = k * dt, p, v, u
+        TAU[k], V2[k], VD[k] = cmd.tau_frd, cmd.V2, cmd.Vdot2
+        dp = p - goal
+        if math.sqrt(dp @ dp) < pos_tol and math.sqrt(v @ v) < vel_tol:
+            reached, t_goal = True, k * dt
+            k += 1
+            break
+        p, v, R, w, u, ud = _step_arrays(p, v, R, w, u, ud, cmd.tau_frd, cmd.u_ddot, dt, m, J, e,
+                                         f0, c_d)
+        if k % 1000 == 999:
+            R = reorthonormalize(R)
+    else:
+        k = n_max
+    return Trace(T[:k], P[:k], V[:k], U[:k], TAU[:k], V2[:k], VD[:k], reached, t_goal, failure)
+
+
+def run_reference(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: float,
+                  t_max: float, pos_tol: float = 0.1, vel_tol: float = 0.05) -> Trace:
+    """`run` with the numpy stepper `step_semi_implicit` (the loop as first written)."""
     m = params.mass
     u0 = float(np.linalg.norm(params.f0_ned))
     s = RigidBodyState(np.asarray(p_start_ned, float).copy(), np.zeros(3), np.eye(3),
@@ -66,11 +109,11 @@ def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: 
     return Trace(T[:k], P[:k], V[:k], U[:k], TAU[:k], V2[:k], VD[:k], reached, t_goal, failure)
 
 
-def run_scenario(scenario, pos_tol=None, vel_tol=None) -> Trace:
-    """Run a loaded `offboard.config.Scenario`'s `reproduce` section."""
+def run_scenario(scenario, pos_tol=None, vel_tol=None, runner=None) -> Trace:
+    """Run a loaded `offboard.config.Scenario`'s `reproduce` section (`runner`: default `run`)."""
     spec = scenario.reproduce
     params = LawParams.from_config(spec.vehicle, spec.gains)
     m = scenario.map
-    return run(m.from_map_frame(scenario.start_map), m.from_map_frame(scenario.goal_map), params,
+    return (runner or run)(m.from_map_frame(scenario.start_map), m.from_map_frame(scenario.goal_map), params,
                ObstacleSet.from_map(m), spec.dt_s, spec.t_max_s,
                pos_tol or scenario.position_tol_m, vel_tol or scenario.velocity_tol_mps)
