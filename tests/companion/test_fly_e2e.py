@@ -51,21 +51,29 @@ def test_forest_lockstep(tmp_path, vehicle, gains):
     assert_nearly_monotone(V1)
 
 
+def _edited(src, dst, key, value):
+    """A copy of a config file with one `key: value` line replaced."""
+    lines = src.read_text().splitlines()
+    dst.write_text("\n".join(f"{ln[:len(ln) - len(ln.lstrip())]}{key}: {value}" if ln.strip().startswith(key + ":")
+                             else ln for ln in lines) + "\n")
+    return dst
+
+
 def test_debris_lockstep(tmp_path):
-    """kz1 = 2 instead of debris_rate.yaml's 0.5: with 0.5 the -p_dot term of a_d cancels most
-    of g_d at the satellite's small forces and it is still 4.5 m short after 900 s."""
-    gains = tmp_path / "debris_rate_kz1_2.yaml"
-    text = (CONFIGS / "gains" / "debris_rate.yaml").read_text()
-    gains.write_text("\n".join("kz1: 2.0" if ln.startswith("kz1:") else ln for ln in text.splitlines()))
-    vfile = CONFIGS / "vehicles" / "nanosat.yaml"
+    """Two test-only edits, both reported to the owners of the files:
+    kz1 = 2 instead of debris_rate.yaml's 0.5 (with 0.5 the -p_dot term of a_d cancels most of
+    g_d at the satellite's small forces: 4.5 m short after 900 s), and the simulator's physics
+    step 10 ms instead of 4 ms for this slow vehicle (same flight, 3x less wall time)."""
+    gains = _edited(CONFIGS / "gains" / "debris_rate.yaml", tmp_path / "debris_rate.yaml", "kz1", "2.0")
+    vfile = _edited(CONFIGS / "vehicles" / "nanosat.yaml", tmp_path / "nanosat.yaml", "physics_dt_s", "0.01")
     sim = Sim(tmp_path, CONFIGS / "maps" / "debris.yaml", vfile, [-8.5, -8.5, 0.5], lockstep=True)
     try:
-        rc, s, ss, _ = fly(tmp_path, sim, "--scenario", DEBRIS, "--gains", gains, "--rate", "10", "--lockstep",
-                           "--pos-tol", "0.2",
-                           "--vel-tol", "0.05")
+        rc, s, ss, _ = fly(tmp_path, sim, "--scenario", DEBRIS, "--vehicle", vfile, "--gains", gains,
+                           "--rate", "10", "--lockstep", "--pos-tol", "0.2", "--vel-tol", "0.05")
     finally:
         sim.proc.kill()
     check_flight(rc, s, ss, sim, CONFIGS / "maps" / "debris.yaml", vfile)
+    print(f"debris: time to goal {s['time_to_goal']} s, min clearance {s['min_clearance']} m")
 
 
 @pytest.mark.parametrize("backend", ["pymavlink", "mavsdk"])
