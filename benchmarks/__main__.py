@@ -1,0 +1,143 @@
+"""`offboard bench [--json FILE] [--quick] [--long]` / `python -m benchmarks`.
+
+One run prints every figure of issue 6 as a table (and, with --json, one flat JSON object):
+law step time vs obstacles in range and vs map size, the in-process closed loop, the lockstep
+MAVLink loop (real companion CLI + real simulator, two processes, UDP loopback), real-time
+jitter/latency at 250 Hz, and the companion's memory over a flight. Speed is measured here only,
+never asserted in tests. See docs/BENCHMARKS.md for the method and the figures.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+
+GOALS = {  # key: (limit, "<=" | ">="), the issue's goals on a 2-core machine
+    "step_us_in_range_10": (50.0, "<="), "step_us_in_range_100": (200.0, "<="),
+    "closed_loop_steps_per_s": (20000.0, ">="), "lockstep_cycles_per_s": (2500.0, ">="),
+    "jitter_p99_ms": (1.0, "<="), "latency_p99_ms": (2.0, "<="), "memory_growth_pct": (5.0, "<="),
+}
+
+
+def machine() -> str:
+    cpu = platform.processor() or ""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            cpu = next((ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name")), cpu)
+    except OSError:
+        pass
+    import numba
+    import numpy
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    return (f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}, "
+            f"Python {platform.python_version()}, numpy {numpy.__version__}, numba {numba.__version__}, "
+            f"load avg {load:.2f} at start")
+
+
+def run(quick: bool, long: bool, log=print) -> dict:
+    from offboard.config import load_gains, load_vehicle
+    from offboard.control import LawParams
+    from . import law, loops
+    out: dict = {"machine": machine()}
+    t_start = time.monotonic()
+    sc_dir = loops.REPO / "configs"
+    P = LawParams.from_config(load_vehicle(str(sc_dir / "vehicles" / "paper_quadrotor.yaml")),
+                              load_gains(str(sc_dir / "gains" / "forest_torque.yaml")))
+    n = 1000 if quick else 3000
+    log("law step vs obstacles in range ...")
+    out.update(law.bench_in_range(P, n=n))
+    log("law step vs map size ...")
+    out.update(law.bench_map_size(P, n=n))
+    out.update(law.bench_parts(P))
+    out["map_ratio_100k_vs_100"] = round(out["step_us_map_100000"] / out["step_us_map_100"], 3)
+    log("in-process closed loop (forest) ...")
+    out.update(loops.closed_loop(5.0 if quick else None))
+    t_fly = 600.0 if long else (20.0 if quick else 60.0)
+    log(f"lockstep flight, real companion CLI, {t_fly:g} s simulated ...")
+    ls = loops.lockstep_flight(t_fly, log=long, timeout_s=max(240.0, t_fly * 2))
+    out.update({"lockstep_cycles_per_s": round(ls["cycles_per_s"], 1), "lockstep_rtf": round(ls["rtf"], 2),
+                "lockstep_sim_time_s": ls["sim_time_s"], "lockstep_wall_s": ls["wall_s"],
+                "lockstep_outcome": ls["outcome"], "memory_peak_mb": round(ls["peak_rss_mb"], 1),
+                "memory_growth_pct": _r(ls["growth_pct"], 2),
+                "memory_growth_pct_10min_extrapolated": _r(ls["growth_pct_10min"], 2),
+                "memory_flight_sim_s": ls["sim_time_s"], "memory_flight_logged": bool(long)})
+    t_rt = 6.0 if quick else 15.0
+    log(f"real time 250 Hz, {t_rt:g} s ...")
+    rt = loops.realtime_latency(t_rt)
+    out.update({k: _r(v, 3) for k, v in rt.items()})
+    out["bench_wall_s"] = round(time.monotonic() - t_start, 1)
+    out["machine"] += f", load avg {os.getloadavg()[0]:.2f} at end"
+    return out
+
+
+def _r(x, nd):
+    return None if x is None else round(float(x), nd)
+
+
+def _verdict(key: str, out: dict) -> str:
+    if key not in GOALS or out.get(key) is None:
+        return ""
+    lim, op = GOALS[key]
+    ok = out[key] <= lim if op == "<=" else out[key] >= lim
+    return f"{'met' if ok else 'MISSED'} ({op} {lim:g})"
+
+
+ROWS = [
+    ("Law step, torque_command (headline), 1 in range", "step_us_in_range_1", "us"),
+    ("Law step, torque_command, 10 in range", "step_us_in_range_10", "us"),
+    ("Law step, torque_command, 50 in range", "step_us_in_range_50", "us"),
+    ("Law step, torque_command, 100 in range", "step_us_in_range_100", "us"),
+    ("Law step, rate_command, 10 in range", "rate_step_us_in_range_10", "us"),
+    ("Law step, rate_command, 100 in range", "rate_step_us_in_range_100", "us"),
+    ("Map 100 obstacles (~10 in range)", "step_us_map_100", "us"),
+    ("Map 1,000 obstacles", "step_us_map_1000", "us"),
+    ("Map 10,000 obstacles", "step_us_map_10000", "us"),
+    ("Map 100,000 obstacles", "step_us_map_100000", "us"),
+    ("Map 100k / map 100 (goal <= 1.20)", "map_ratio_100k_vs_100", "x"),
+    ("In-process closed loop, forest", "closed_loop_steps_per_s", "steps/s"),
+    ("In-process closed loop, real-time factor", "closed_loop_rtf", "x"),
+    ("Lockstep loop (real `offboard fly` + `python -m sim`), 250 Hz", "lockstep_cycles_per_s", "cycles/s"),
+    ("Lockstep loop, real-time factor", "lockstep_rtf", "x"),
+    ("Real time 250 Hz: setpoint period jitter p50", "jitter_p50_ms", "ms"),
+    ("Real time 250 Hz: setpoint period jitter p99", "jitter_p99_ms", "ms"),
+    ("Real time: telemetry-to-setpoint latency p50", "latency_p50_ms", "ms"),
+    ("Real time: telemetry-to-setpoint latency p99", "latency_p99_ms", "ms"),
+    ("Real time: tick wake-up to setpoint (compute) p99", "compute_p99_ms", "ms"),
+    ("Companion peak RSS", "memory_peak_mb", "MB"),
+    ("Companion RSS growth over the flight", "memory_growth_pct", "%"),
+    ("... extrapolated to a 10-minute flight", "memory_growth_pct_10min_extrapolated", "%"),
+]
+
+
+def table(out: dict) -> str:
+    lines = ["| figure | median | p99 | unit | goal |", "|---|---:|---:|---|---|"]
+    for label, key, unit in ROWS:
+        v = out.get(key)
+        p99 = out.get(key + "_p99")
+        lines.append(f"| {label} | {'' if v is None else v} | {'' if p99 is None else p99} | {unit} | "
+                     f"{_verdict(key, out)} |")
+    lines.append("")
+    lines.append(f"Machine: {out.get('machine')}. Bench wall time {out.get('bench_wall_s')} s.")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="offboard bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--json", metavar="FILE", help="write the figures as one flat JSON object")
+    ap.add_argument("--quick", action="store_true", help="fewer samples, shorter flights (~1 min)")
+    ap.add_argument("--long", action="store_true", help="memory over a 10-minute (simulated) logged flight")
+    a = ap.parse_args(argv)
+    out = run(a.quick, a.long, log=lambda s: print(s, file=sys.stderr, flush=True))
+    print(table(out))
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(out, fh, indent=2, sort_keys=True)
+            fh.write("\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
