@@ -39,8 +39,10 @@ class Controller:
     def set_map(self, obstacle_map) -> None:
         self.obstacles = ObstacleSet.from_map(obstacle_map)
 
-    def step(self, p_ned, v_ned, q_wxyz, goal_ned, dt_s: float, integrate: bool) -> Tick:
-        """Law at the measured state; u += dt u_dot (clamped) is sent; f_hat only while `integrate`.
+    def step(self, p_ned, v_ned, q_wxyz, goal_ned, dt_s: float, integrate: bool,
+             integral_boost: float = 1.0) -> Tick:
+        """Law at the measured state; u += dt u_dot (clamped) is sent; f_hat only while `integrate`,
+        `integral_boost` times faster (taking off: the vehicle cannot move until the deficit is met).
 
         Raises ControlLawError (inside an obstacle, non-finite): the caller aborts.
         """
@@ -50,5 +52,6 @@ class Controller:
         self.u_n = self.mapper.integrate_thrust(self.u_n, cmd.u_dot, dt_s)
         sp = self.mapper.setpoint(cmd.omega_frd, self.u_n)   # u at the end of the period
         if integrate:
-            self.f_hat_ned = integrate_f_hat(self.f_hat_ned, p_ned, goal_ned, dt_s, self.params)
+            self.f_hat_ned = integrate_f_hat(self.f_hat_ned, p_ned, goal_ned, dt_s * integral_boost,
+                                             self.params)
         return Tick(sp, cmd, self.u_n, self.f_hat_ned.copy())

@@ -20,6 +20,7 @@ from .outcome import Outcome
 MAV_CMD_DO_SET_MODE, MAV_CMD_COMPONENT_ARM_DISARM = 176, 400
 ACK_ACCEPTED, ACK_IN_PROGRESS = 0, 5
 LANDED_ON_GROUND = 1
+TAKEOFF_INTEGRAL_BOOST = 10.0   # f_hat integrates this much faster while PX4 says "on ground"
 
 # Phases; STREAMING_PHASES send a setpoint every tick.
 WAIT_POSITION, PRESTREAM, REQUEST_OFFBOARD, ARMING, CLIMB, FLY, AT_GOAL, EXIT_HOLD, LANDING, \
@@ -356,7 +357,9 @@ class Mission:
         if what == "law":
             flying = self._offboard_confirmed and s.armed and self.phase in (CLIMB, FLY, AT_GOAL)
             try:
-                tick = self.ctl.step(s.p_ned, s.v_ned, s.q_wxyz, self.target_ned, self.clock.last_dt, flying)
+                boost = TAKEOFF_INTEGRAL_BOOST if (self.phase == CLIMB and s.landed_state == LANDED_ON_GROUND) else 1.0
+                tick = self.ctl.step(s.p_ned, s.v_ned, s.q_wxyz, self.target_ned, self.clock.last_dt, flying,
+                                     boost)
             except ControlLawError as exc:
                 if self._offboard_confirmed:
                     self._abort_with_hold(Outcome.LAW_FAULT, f"control law: {exc}")

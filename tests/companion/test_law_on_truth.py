@@ -5,6 +5,7 @@ import csv
 import json
 
 import numpy as np
+import pytest
 
 from harness import CONFIGS, Sim, assert_setpoints_clean, companion
 from offboard.config import load_gains, load_map, load_vehicle
@@ -59,18 +60,21 @@ def assert_nearly_monotone(V1, rel=0.05):
     assert rise < rel * V1[0]
 
 
-def test_five_percent_hover_thrust_error_leaves_a_small_final_error(tmp_path):
+@pytest.mark.parametrize("airborne", [True, False], ids=["taken_over_in_flight", "from_the_ground"])
+def test_five_percent_hover_thrust_error_leaves_a_small_final_error(tmp_path, airborne):
     """The companion believes 0.95 x the true hover thrust: the bounded integral removes the
-    ~ (0.05 m g)/kp = 3 m offset a pure proportional law would keep. The vehicle starts hovering
-    (PX4 Hold) and is taken over in flight (from the ground see COMPANION.md, "Limits")."""
+    ~ (0.05 m g)/kp = 3 m offset a pure proportional law would keep. From the ground, the
+    integral runs faster while PX4 reports the vehicle landed, so it lifts off before
+    PX4's auto-disarm."""
     goal_map = np.array([-20.0, -20.0, 4.0])
     hover = 0.95 * load_vehicle(SIH).hover_thrust
     rc, s, ss, log, sim = _fly(tmp_path, goal_map, "--hover-thrust", f"{hover:.5f}",
-                               "--pos-tol", "0.1", "--vel-tol", "0.05", airborne=True)
+                               "--pos-tol", "0.1", "--vel-tol", "0.05", airborne=airborne)
     assert rc == 0 and s["reached"], s
     assert_setpoints_clean(ss, SIH)
     last = [r for r in sim.truth_rows() if r["mode"] == "OFFBOARD"][-1]   # when the companion let go
     p = np.array([float(last[k]) for k in ("x_ned", "y_ned", "z_ned")])
     err = float(np.linalg.norm(p - load_map(FOREST_MAP).from_map_frame(goal_map)))
-    print(f"5 % hover-thrust error: final error {err:.3f} m, time to goal {s['time_to_goal']} s")
+    print(f"5 % hover-thrust error ({'airborne' if airborne else 'ground'} start): final error "
+          f"{err:.3f} m, time to goal {s['time_to_goal']} s")
     assert err < 0.15

@@ -1,12 +1,15 @@
-"""Stale telemetry: the companion stops streaming (PX4's failsafe takes over) and says why.
-
-A UDP relay between the simulator and the companion (real sockets, pymavlink's parser) drops
-every message but HEARTBEAT from some instant on, and records when setpoints pass.
+"""Through a UDP relay between the simulator and the companion (real sockets, pymavlink's
+parser) that records when setpoints pass and can drop all but HEARTBEAT:
+- stale telemetry: the companion stops streaming (PX4's failsafe takes over) and says why;
+- a pilot's mode change in real time: the stream stops right after the HEARTBEAT shows it.
+Both backends (MAVSDK re-sends by itself at 20 Hz: this shows it is stopped too).
 """
 import json
 import socket
 import threading
 import time
+
+import pytest
 
 from harness import CONFIGS, Gcs, Sim, companion, free_udp_port
 from pymavlink import mavutil
@@ -69,14 +72,15 @@ class Relay:
         self.to_comp.close()
 
 
-def test_stale_telemetry_stops_the_stream_and_px4_failsafe_takes_over(tmp_path):
+@pytest.mark.parametrize("backend", ["pymavlink", "mavsdk"])
+def test_stale_telemetry_stops_the_stream_and_px4_failsafe_takes_over(tmp_path, backend):
     comp_port = free_udp_port()
     relay = Relay(comp_port)
     sim = Sim(tmp_path, FOREST_MAP, SIH, [-20, -20, 1], lockstep=False, api_port=relay.port)
     gcs = Gcs(sim.gcs_port)
     summary = tmp_path / "s.json"
     c = companion("fly", "--connect", f"udpin://127.0.0.1:{comp_port}", "--map", FOREST_MAP, "--vehicle", SIH,
-                  "--start", -20, -20, 1, "--goal", -14, -20, 3, "--summary", summary, "--quiet")
+                  "--start", -20, -20, 1, "--goal", -14, -20, 3, "--summary", summary, "--quiet", "--backend", backend)
     try:
         end = time.monotonic() + 30
         while time.monotonic() < end and gcs.mode() != "OFFBOARD":
@@ -102,3 +106,38 @@ def test_stale_telemetry_stops_the_stream_and_px4_failsafe_takes_over(tmp_path):
     print(f"last setpoint {last - t_drop:.3f} s after telemetry stopped")
     assert last - t_drop < 0.5 + 0.15            # 0.5 s staleness + about one period of slack
     assert mode != "OFFBOARD"                      # the simulator's own failsafe took over
+
+
+@pytest.mark.parametrize("backend", ["pymavlink", "mavsdk"])
+def test_pilot_mode_change_in_real_time_stops_the_stream_at_once(tmp_path, backend):
+    comp_port = free_udp_port()
+    relay = Relay(comp_port)
+    sim = Sim(tmp_path, FOREST_MAP, SIH, [-20, -20, 1], lockstep=False, api_port=relay.port)
+    gcs = Gcs(sim.gcs_port)
+    summary = tmp_path / "s.json"
+    c = companion("fly", "--connect", f"udpin://127.0.0.1:{comp_port}", "--map", FOREST_MAP, "--vehicle", SIH,
+                  "--start", -20, -20, 1, "--goal", -14, -20, 3, "--summary", summary, "--quiet",
+                  "--backend", backend)
+    try:
+        end = time.monotonic() + 30
+        while time.monotonic() < end and gcs.mode() != "OFFBOARD":
+            pass
+        time.sleep(2.0)
+        gcs.drain()
+        gcs.set_mode("AUTO.LOITER")
+        mode, end = "OFFBOARD", time.monotonic() + 5
+        while time.monotonic() < end and mode == "OFFBOARD":
+            mode = gcs.mode()
+        t_seen = time.monotonic()                 # the HEARTBEAT reached both links together
+        rc = c.wait(30)
+    finally:
+        c.kill()
+        gcs.close()
+        sim.stop()
+        sim.proc.kill()
+        relay.close()
+    s = json.loads(summary.read_text())
+    assert rc == 7 and s["outcome"] == "pilot_override", s
+    lag = max(relay.setpoint_times) - t_seen
+    print(f"{backend}: last setpoint {lag * 1000:.1f} ms after the HEARTBEAT showed {mode}")
+    assert lag < 0.1
