@@ -8,7 +8,7 @@ import sys
 import time
 
 import numpy as np
-from conftest import REPO, free_udp_port
+from simharness import REPO, free_udp_port
 from lockstep import Lockstep, read_truth
 
 from offboard import px4

@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import Streamer, free_udp_port
+from simharness import Streamer, free_udp_port
 
 from offboard import px4
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import free_udp_port
+from simharness import free_udp_port
 from lockstep import Lockstep, read_truth
 from reference import command_schedule, first_order_tau, load_trace, phase_time, step_metrics
 

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
-from conftest import free_udp_port
+from simharness import free_udp_port
 from lockstep import Lockstep, read_truth
 
 from offboard import frames, px4

@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import Streamer, free_udp_port
+from simharness import Streamer, free_udp_port
 
 from offboard import px4
 

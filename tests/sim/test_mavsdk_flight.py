@@ -5,7 +5,7 @@ import asyncio
 import math
 
 import pytest
-from conftest import free_udp_port
+from simharness import free_udp_port
 
 mavsdk = pytest.importorskip("mavsdk.asyncio")
 from mavsdk.asyncio.plugins.action import ActionAsync  # noqa: E402

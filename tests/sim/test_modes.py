@@ -5,7 +5,7 @@ import math
 import struct
 import time
 
-from conftest import Streamer, free_udp_port
+from simharness import Streamer, free_udp_port
 
 from offboard import px4
 

@@ -8,7 +8,7 @@ import socket
 import threading
 import time
 
-from conftest import free_udp_port
+from simharness import free_udp_port
 from pymavlink.dialects.v20 import common as mv
 
 RATES = {"ATTITUDE": 100.0, "LOCAL_POSITION_NED": 50.0, "ODOMETRY": 25.0, "GLOBAL_POSITION_INT": 10.0}
