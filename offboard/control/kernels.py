@@ -221,8 +221,19 @@ def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a,
 
     full=True: the paper's chain -> (tau[3], u_ddot, V2, Vdot2, z1[3], z2[3]).
     full=False: mapping (c) -> (omega[3], u_dot, V1, Vdot1, z1[3], g_d[3]); w_a, ud ignored.
-    Returned as one flat array of 14 numbers.
+    Returned as one flat array of 14 numbers; out[12] = 1 when an input was not finite.
     """
+    out = np.empty(14)
+    ok = math.isfinite(u) and math.isfinite(ud)
+    for k in range(3):
+        ok = ok and math.isfinite(p_a[k]) and math.isfinite(v_a[k]) and math.isfinite(w_a[k])
+        ok = ok and math.isfinite(goal_a[k]) and math.isfinite(fhat_a[k])
+        for j in range(3):
+            ok = ok and math.isfinite(R[k, j])
+    if not ok:                       # out[12] = 1 flags a non-finite input; the caller names it
+        out[:] = 0.0
+        out[12] = 1.0
+        return out
     p, v, w, goal, fhat = _t(p_a), _t(v_a), _t(w_a), _t(goal_a), _t(fhat_a)
     J, e, f0 = _t(J_a), _t(e_a), _t(f0_a)
     g = _mv(R, _scl(u, e))
@@ -246,7 +257,6 @@ def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a,
     g_d_dot = _sub(_sub(_scl(-kp, v), _scl(kv, acc)), _add(f_dot, _t(phi[1])))
     z1 = _sub(g, g_d)
     a_d = _sub(_sub(g_d_dot, v), _scl(kz1, z1))
-    out = np.empty(14)
     if full:
         f_ddot = _scl(-c_d, jerk)
         g_d_ddot = _sub(_sub(_scl(-kp, acc), _scl(kv, jerk)), _add(f_ddot, _t(phi[2])))

@@ -109,13 +109,31 @@ def torque_command(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned,
     """The paper's law (11)-(12): torque and thrust acceleration for the extended plant.
 
     Compiled; `torque_command_reference` is the same law written in numpy."""
-    args = _pack(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned, None)
+    args = _as_arrays(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned, _ZERO3)
     ic, isp, clearance = _in_range(obs, args[0], P.obstacle)
     out = _kernel(True, args, P, obs, ic, isp)
+    if out[12] != 0.0:
+        _pack(*args)                 # raises NonFiniteStateError naming the input
     if not np.all(np.isfinite(out)):
         raise NonFiniteCommandError(f"non-finite torque command {out[:4].tolist()}")
     return TorqueCommand(out[0:3], float(out[3]), float(out[4]), float(out[5]), out[6:9],
                          out[9:12], clearance)
+
+
+_ZERO3 = np.zeros(3)   # never written to
+
+
+def _vec(x, shape):
+    """x as a C-contiguous float64 array of `shape`; arrays already so pass through untouched."""
+    if type(x) is np.ndarray and x.dtype == np.float64 and x.shape == shape and x.flags.c_contiguous:
+        return x
+    return np.ascontiguousarray(np.asarray(x, dtype=float).reshape(shape))
+
+
+def _as_arrays(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned, f_hat_ned):
+    """Inputs for the kernel, which checks finiteness itself (cheap path)."""
+    return (_vec(p_ned, (3,)), _vec(v_ned, (3,)), _vec(R_ned_frd, (3, 3)), _vec(omega_frd, (3,)),
+            float(u), float(u_dot), _vec(p_goal_ned, (3,)), _vec(f_hat_ned, (3,)))
 
 
 def _pack(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned, f_hat_ned):
@@ -181,9 +199,12 @@ def rate_command(p_ned, v_ned, R_ned_frd, u, p_goal_ned, P: LawParams, obs: Obst
     force (see `integrate_f_hat`), treated as constant. Compiled; `rate_command_reference`
     is the numpy statement.
     """
-    args = _pack(p_ned, v_ned, R_ned_frd, np.zeros(3), u, 0.0, p_goal_ned, f_hat_ned)
+    args = _as_arrays(p_ned, v_ned, R_ned_frd, _ZERO3, u, 0.0, p_goal_ned,
+                      _ZERO3 if f_hat_ned is None else f_hat_ned)
     ic, isp, clearance = _in_range(obs, args[0], P.obstacle)
     out = _kernel(False, args, P, obs, ic, isp)
+    if out[12] != 0.0:
+        _pack(*args)
     if not np.all(np.isfinite(out)):
         raise NonFiniteCommandError(f"non-finite rate command {out[:4].tolist()}")
     return RateCommand(out[0:3], float(out[3]), float(out[4]), float(out[5]), out[6:9],

@@ -179,7 +179,8 @@ def gyro_terms(obs: ObstacleSet, p_ned, v_ned, a_ned, j_ned, op: ObstacleParams)
 
 def _in_range(obs: ObstacleSet, p_ned, op: ObstacleParams):
     ic, isp, c_cyl, c_sph = obs.nearby(p_ned, op.skip_distance)
-    nearest = float(min(np.min(c_cyl, initial=np.inf), np.min(c_sph, initial=np.inf)))
+    nearest = min(float(c_cyl.min()) if len(c_cyl) else np.inf,
+                  float(c_sph.min()) if len(c_sph) else np.inf)
     if not (nearest > 0.0):
         raise InsideObstacleError(f"position {np.asarray(p_ned).tolist()} is on or inside an "
                                   f"obstacle (surface distance {nearest:.3g} m)")
