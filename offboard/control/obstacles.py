@@ -73,6 +73,11 @@ class ObstacleSet:
         z = np.zeros((0, 3))
         return cls(z, z, np.zeros(0), z, np.zeros(0))
 
+    def __repr__(self) -> str:
+        return (f"ObstacleSet(cyl_point={self.cyl_point.tolist()}, cyl_axis={self.cyl_axis.tolist()}, "
+                f"cyl_radius={self.cyl_radius.tolist()}, sph_center={self.sph_center.tolist()}, "
+                f"sph_radius={self.sph_radius.tolist()})")
+
     def __len__(self) -> int:
         return len(self.cyl_radius) + len(self.sph_radius)
 

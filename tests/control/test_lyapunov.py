@@ -30,9 +30,9 @@ def flow_point(x, h, P, obs, command):
             ud + h * c.u_ddot), c
 
 
-def numeric_vdot(x, P, obs, command=torque_command):
-    V = [command(*flow_point(x, k * H, P, obs, command)[0], GOAL, P, obs).V2 for k in (-2, -1, 1, 2)]
-    return (V[0] - 8 * V[1] + 8 * V[2] - V[3]) / (12 * H)
+def numeric_vdot(x, P, obs, command=torque_command, h=H):
+    V = [command(*flow_point(x, k * h, P, obs, command)[0], GOAL, P, obs).V2 for k in (-2, -1, 1, 2)]
+    return (V[0] - 8 * V[1] + 8 * V[2] - V[3]) / (12 * h)
 
 
 def relative_errors(P, obs, command=torque_command, n=N_STATES, seed=11):

@@ -67,6 +67,8 @@ def test_v2_decreases_along_the_flow(x, obs):
         return
     if near < 0.05:     # the steering gain ~ 1/(rho - r) makes the finite difference meaningless
         return
-    num = numeric_vdot(x, P, obs)
+    # adversarial states have large higher derivatives (omega_dot ~ 1e4 rad/s^2): a small step
+    # keeps the O(h^4) truncation of the 5-point stencil below the tolerance
+    num = numeric_vdot(x, P, obs, h=1e-5)
     assert num <= 1e-6 * max(1.0, abs(c.Vdot2))
     assert abs(num - c.Vdot2) <= 1e-5 * max(1.0, abs(c.Vdot2))
