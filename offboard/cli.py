@@ -46,6 +46,10 @@ def _common_flight(p: argparse.ArgumentParser) -> None:
     p.add_argument("--pos-tol", type=_float, default=0.2, help="goal reached within this distance, m")
     p.add_argument("--vel-tol", type=_float, default=0.2, help="... and below this speed, m/s")
     p.add_argument("--quiet", action="store_true", help="no status line, no event lines")
+    p.add_argument("--signing-key", metavar="FILE", help="MAVLink 2 signing key (32 bytes, mode 600; docs/ROBUSTNESS.md)")
+    p.add_argument("--require-signing", action="store_true", help="drop unsigned/wrongly signed/replayed telemetry")
+    p.add_argument("--lockstep-resend-ms", type=_float, default=100.0,
+                   help="lockstep: re-send a setpoint after this much wall time without its step (default 100)")
 
 
 def build_parser() -> argparse.ArgumentParser:

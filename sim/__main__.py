@@ -25,7 +25,45 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--lockstep", action="store_true", help="simulated time advances only with setpoints")
     ap.add_argument("--truth-log", default=None, metavar="FILE.csv", help="write the truth log here")
     ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="set a PX4 parameter")
+    r = ap.add_argument_group("robustness (docs/ROBUSTNESS.md)")
+    r.add_argument("--fault-in", default="", metavar="SPEC",
+                   help="faults on datagrams to the vehicle: loss=P,burst=N,delay_ms=D,jitter_ms=J,dup=P,reorder=P")
+    r.add_argument("--fault-out", default="", metavar="SPEC", help="faults on datagrams from the vehicle (same keys)")
+    r.add_argument("--outage", action="append", default=[], metavar="START:DURATION",
+                   help="drop everything both ways for DURATION s from START s of wall time after start")
+    r.add_argument("--fault-seed", type=int, default=0, help="seed of the fault pattern")
+    r.add_argument("--fault-delay-clock", choices=("auto", "wall", "sim"), default="auto",
+                   help="delays in wall time, or (lockstep) as simulated-time setpoint latency; auto: "
+                        "wall in real time, sim in lockstep")
+    r.add_argument("--fault-links", default="api", help="links the faults apply to: api, gcs or api,gcs")
+    r.add_argument("--signing-key", metavar="FILE", help="MAVLink 2 signing key (32 bytes; mode 600)")
+    r.add_argument("--require-signing", action="store_true",
+                   help="drop every frame that is unsigned, wrongly signed or replayed")
+    r.add_argument("--accept-sysid", type=int, action="append", default=[], metavar="N",
+                   help="accept commands/setpoints/param sets only from these system ids (default any but 1/1)")
+    r.add_argument("--accept-compid", type=int, action="append", default=[], metavar="N",
+                   help="... and only from these component ids")
     return ap
+
+
+def _robustness(args) -> dict:
+    """Parsed robustness options; raises ValueError subclasses with a message naming the flag."""
+    from sim import faults, signing
+    kw = {"fault_in": faults.parse_spec(args.fault_in, "--fault-in"),
+          "fault_out": faults.parse_spec(args.fault_out, "--fault-out"),
+          "outages": [faults.parse_outage(o) for o in args.outage], "fault_seed": args.fault_seed,
+          "fault_delay_clock": args.fault_delay_clock,
+          "accept_sysids": tuple(args.accept_sysid), "accept_compids": tuple(args.accept_compid)}
+    links = tuple(x.strip() for x in args.fault_links.split(",") if x.strip())
+    if not links or set(links) - {"api", "gcs"}:
+        raise faults.FaultError(f"--fault-links {args.fault_links!r}: expected api, gcs or api,gcs")
+    kw["fault_links"] = links
+    if args.require_signing and not args.signing_key:
+        raise faults.FaultError("--require-signing needs --signing-key FILE")
+    if args.signing_key:
+        kw["signing_key"] = signing.load_key(args.signing_key)
+        kw["require_signing"] = args.require_signing
+    return kw
 
 
 def main(argv=None) -> int:
@@ -38,7 +76,12 @@ def main(argv=None) -> int:
     from sim.app import SimConfig, Simulator
     try:
         params = [parse_cli_param(p) for p in args.param]
-        cfg = SimConfig(vehicle=args.vehicle, map=args.map, start=tuple(args.start), airborne=args.airborne,
+        try:
+            robust = _robustness(args)
+        except ValueError as exc:
+            print(f"offboard-sim: error: {exc}", file=sys.stderr)
+            return 2
+        cfg = SimConfig(**robust, vehicle=args.vehicle, map=args.map, start=tuple(args.start), airborne=args.airborne,
                         lockstep=args.lockstep, truth_log=args.truth_log, host=args.host,
                         api_port=args.api_port, api_listen=args.api_listen, gcs_port=args.gcs_port,
                         gcs_listen=args.gcs_listen, params=params)

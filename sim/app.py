@@ -5,6 +5,7 @@ advances only when a SET_ATTITUDE_TARGET arrives; HEARTBEAT keeps 1 Hz of wall t
 """
 from __future__ import annotations
 
+import heapq
 import json
 import math
 import select
@@ -46,6 +47,17 @@ class SimConfig:
     gcs_port: int = 14550
     gcs_listen: int = 18570
     params: list = field(default_factory=list)   # [(name, value)]
+    # robustness (docs/ROBUSTNESS.md)
+    fault_in: object = None                      # sim.faults.FaultSpec, to the vehicle
+    fault_out: object = None                     # sim.faults.FaultSpec, from the vehicle
+    outages: list = field(default_factory=list)  # [sim.faults.Outage], both directions, wall s
+    fault_seed: int = 0
+    fault_delay_clock: str = "auto"              # auto (wall; lockstep: sim) | wall | sim
+    fault_links: tuple = ("api",)                # links the faults apply to
+    signing_key: bytes | None = None
+    require_signing: bool = False
+    accept_sysids: tuple = ()                    # empty: any sender except our own 1/1
+    accept_compids: tuple = ()
 
 
 class Simulator:
@@ -98,6 +110,7 @@ class Simulator:
         self.thrust_cmd = 0.0
         self.rates_cmd = np.zeros(3)
         self.stats = SetpointStats()
+        self.nonfinite_state = 0                 # physics steps with a non-finite state or command
         self.collisions = 0
         self.clearance = float("inf")
         self.collision_idx = -1
@@ -110,8 +123,58 @@ class Simulator:
                       "gcs": Link("gcs", cfg.host, cfg.gcs_listen, cfg.gcs_port)}
         self.sched = {k: telemetry.Schedule(k) for k in self.links}
         self.next_hb = 0.0
+        self.pending_sp: list = []               # lockstep fault delay: (t_active, n, setpoint)
+        self.sim_delay = False
+        self.rejected_sender = 0
+        self.signing_notes = 0
+        self._last_sign_note = -1e9
+        self._setup_robustness(cfg)
         from sim.handlers import Handlers
         self.handlers = Handlers(self)
+
+    def _setup_robustness(self, cfg: SimConfig) -> None:
+        from sim import faults, signing
+        clock = cfg.fault_delay_clock
+        if clock == "sim" and not cfg.lockstep:
+            raise ConfigError("--fault-delay-clock", "sim", "simulated-time delays need --lockstep")
+        self.sim_delay = cfg.lockstep and clock in ("auto", "sim")
+        spec_in, spec_out = cfg.fault_in or faults.FaultSpec(), cfg.fault_out or faults.FaultSpec()
+        for name, link in self.links.items():
+            if name in cfg.fault_links and (spec_in.active or spec_out.active or cfg.outages):
+                link.fault_in = faults.Channel(spec_in, cfg.fault_seed, f"{name}/in", cfg.outages,
+                                               wall_delay=not self.sim_delay)
+                link.fault_out = faults.Channel(spec_out, cfg.fault_seed, f"{name}/out", cfg.outages,
+                                                wall_delay=not self.sim_delay)
+            if cfg.signing_key is not None:
+                signing.setup_outgoing(link.mav, cfg.signing_key, link_id=1 if name == "api" else 2)
+                link.verifier = signing.Verifier(cfg.signing_key)
+                link.require_signing = cfg.require_signing
+                link.on_reject = self._on_signing_reject
+
+    def _on_signing_reject(self, reason: str, msg, addr) -> None:
+        """Refused frame (--require-signing): counted by the link's Verifier; logged (the first
+        50 in the truth log, then a STATUSTEXT to the signed peers at most every 5 s)."""
+        self.signing_notes += 1
+        if self.signing_notes <= 50:
+            self.log.event(f"signing rejected: {reason} {msg.get_type()} from "
+                           f"{msg.get_srcSystem()}/{msg.get_srcComponent()} {addr[0]}:{addr[1]}")
+        now = time.monotonic()
+        if now - self._last_sign_note >= 5.0:
+            self._last_sign_note = now
+            self.statustext(4, f"Signing: {self.signing_notes} frames rejected")
+
+    def sender_ok(self, msg) -> bool:
+        """Commands, setpoints and parameter changes only from the expected senders
+        (never from our own 1/1)."""
+        src = (msg.get_srcSystem(), msg.get_srcComponent())
+        c = self.cfg
+        ok = src != (1, 1) and (not c.accept_sysids or src[0] in c.accept_sysids) and \
+            (not c.accept_compids or src[1] in c.accept_compids)
+        if not ok:
+            self.rejected_sender += 1
+            if self.rejected_sender <= 50:
+                self.log.event(f"sender rejected: {msg.get_type()} from {src[0]}/{src[1]}")
+        return ok
 
     # --- helpers ------------------------------------------------------------------------------
     def _apply_rate_gains(self) -> None:
@@ -186,6 +249,8 @@ class Simulator:
 
     def step(self) -> None:
         c = self.commander
+        while self.pending_sp and self.pending_sp[0][0] <= self.t_sim + 1e-9:
+            self.setpoint = heapq.heappop(self.pending_sp)[2]
         rates, thrust, done = self._control_input()
         self.rates_cmd, self.thrust_cmd = np.asarray(rates, float), float(thrust)
         if not c.crashed:
@@ -210,6 +275,10 @@ class Simulator:
                      [self.thrust_cmd, *self.rates_cmd], c.mode, c.armed, c.landed_state,
                      self.clearance, self.collision_idx)
         self.collision_idx = -1
+        st = self.vehicle.state
+        if not (np.all(np.isfinite(st.p_ned)) and np.all(np.isfinite(st.v_ned)) and
+                np.all(np.isfinite(self.rates_cmd)) and math.isfinite(self.thrust_cmd)):
+            self.nonfinite_state += 1
         if not self.cfg.lockstep and self.t_sim + 1e-9 >= self.next_hb:
             self.send_heartbeat()
             self.next_hb += 1.0
@@ -243,7 +312,15 @@ class Simulator:
             v = self.profile.vehicle
             if not (v.thrust_min - 1e-9 <= sp.thrust <= v.thrust_max + 1e-9):
                 self.stats.thrust_outside_vehicle_limits += 1
-            self.setpoint = sp
+            if self.sim_delay and link_name in self.cfg.fault_links and self.links[link_name].fault_in:
+                lk = self.links[link_name]
+                d = lk.fault_in.sim_delay_s() + lk.fault_out.sim_delay_s()
+                if d > 0:
+                    heapq.heappush(self.pending_sp, (self.t_sim + d, self.stats.received, sp))
+                else:
+                    self.setpoint = sp
+            else:
+                self.setpoint = sp
             self.commander.setpoint_received(self.t_sim)
         if self.cfg.lockstep:
             target = min(max(self.t_sim, msg.time_boot_ms / 1000.0), self.t_sim + MAX_LOCKSTEP_ADVANCE_S)
@@ -271,15 +348,24 @@ class Simulator:
                 "datagrams": sum(lk.rx_datagrams for lk in self.links.values()),
                 "bad_datagrams": sum(lk.rx_bad for lk in self.links.values()),
                 "send_errors": sum(lk.tx_errors for lk in self.links.values()),
-                "peers": {n: [list(a) for a in lk.peers] for n, lk in self.links.items()}}
+                "peers": {n: [list(a) for a in lk.peers] for n, lk in self.links.items()},
+                "rejected_sender": self.rejected_sender,
+                "signing": ({n: dict(lk.verifier.counts, required=lk.require_signing)
+                             for n, lk in self.links.items()} if self.cfg.signing_key is not None else None),
+                "faults": {n: {"in": lk.fault_in.stats.as_dict(), "out": lk.fault_out.stats.as_dict()}
+                           for n, lk in self.links.items() if lk.fault_in is not None} or None,
+                "nonfinite_state": self.nonfinite_state}
 
     def run(self) -> None:
         print(self.ready_line(), flush=True)
         wall0 = time.monotonic()
         next_wall_hb = wall0
         socks = [lk.sock for lk in self.links.values()]
+        faulty = [lk for lk in self.links.values() if lk.fault_in is not None]
         while not self.stop:
             now = time.monotonic()
+            for lk in faulty:
+                lk.flush_out(now)
             if self.cfg.lockstep:
                 if now >= next_wall_hb:
                     self.send_heartbeat()
@@ -293,12 +379,16 @@ class Simulator:
                     self.step()
                     n += 1
                 timeout = max(0.0, (self.n_steps + 1) * self.dt - (time.monotonic() - wall0))
+            for lk in faulty:
+                t_rel = lk.next_release()
+                if t_rel is not None:
+                    timeout = min(timeout, max(0.0, t_rel - time.monotonic()))
             try:
                 ready, _, _ = select.select(socks, [], [], min(timeout, 0.05))
             except InterruptedError:
                 continue
             for name, link in self.links.items():
-                if link.sock in ready:
+                if link.sock in ready or link.fault_in is not None:
                     for msg, addr in link.receive(64):
                         self.handlers.handle(msg, name, addr)
 

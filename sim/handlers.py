@@ -13,6 +13,8 @@ from sim.transport import COMPID, SYSID, mavlink2 as mv
 CMD_NAV_LOITER_UNLIM, CMD_NAV_RTL, CMD_NAV_LAND, CMD_NAV_TAKEOFF = 17, 20, 21, 22
 CMD_DO_SET_MODE, CMD_ARM_DISARM = 176, 400
 CMD_SET_MESSAGE_INTERVAL, CMD_REQUEST_MESSAGE, CMD_REQUEST_AUTOPILOT_CAPABILITIES = 511, 512, 520
+# Messages that command the vehicle: accepted only from the expected senders (--accept-sysid/-compid).
+CONTROL_MESSAGES = {"SET_ATTITUDE_TARGET", "COMMAND_LONG", "COMMAND_INT", "SET_MODE", "PARAM_SET"}
 
 
 def _num(x) -> float:
@@ -34,6 +36,8 @@ class Handlers:
         tgt = getattr(msg, "target_system", 0)
         if t not in ("PING",) and tgt not in (0, SYSID):
             return
+        if t in CONTROL_MESSAGES and not self.sim.sender_ok(msg):
+            return                 # not from an expected sender: counted, logged, no answer
         fn(msg, link, addr)
 
     # --- helpers -------------------------------------------------------------------------------

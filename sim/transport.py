@@ -21,6 +21,11 @@ MAX_PEERS = 16
 class Link:
     def __init__(self, name: str, host: str, listen_port: int, send_port: int):
         self.name = name
+        self.fault_in = self.fault_out = None   # sim.faults.Channel (to / from the vehicle)
+        self.verifier = None                    # sim.signing.Verifier
+        self.require_signing = False
+        self.on_reject = None                   # callback(reason, msg, addr) for refused frames
+        self.t_start = time.monotonic()
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
         self.sock.bind((host, listen_port))
@@ -51,13 +56,36 @@ class Link:
         """Encode once (one sequence number) and send to `addr`, or to every destination."""
         buf = msg.pack(self.mav)
         for a in ([addr] if addr else self.destinations()):
-            try:
-                self.sock.sendto(buf, a)
-            except OSError:
-                self.tx_errors += 1
+            if self.fault_out is not None:
+                now = time.monotonic()
+                for b, dst in self.fault_out.offer((buf, a), now, now - self.t_start):
+                    self._sendto(b, dst)
+            else:
+                self._sendto(buf, a)
+
+    def _sendto(self, buf: bytes, a) -> None:
+        try:
+            self.sock.sendto(buf, a)
+        except OSError:
+            self.tx_errors += 1
+
+    def flush_out(self, now: float) -> None:
+        """Send the delayed datagrams that fell due (fault injection)."""
+        if self.fault_out is not None:
+            for b, dst in self.fault_out.due(now):
+                self._sendto(b, dst)
+
+    def next_release(self):
+        """Wall time of the next delayed datagram in either direction (None: none)."""
+        ts = [c.next_release() for c in (self.fault_in, self.fault_out) if c is not None]
+        ts = [t for t in ts if t is not None]
+        return min(ts) if ts else None
 
     def receive(self, max_datagrams: int = 256):
-        """Yield (message, addr) for the valid messages of up to max_datagrams pending datagrams."""
+        """Yield (message, addr) for the valid messages of up to max_datagrams pending datagrams
+        (and of the delayed datagrams that fell due, with fault injection)."""
+        if self.fault_in is not None:
+            yield from self._deliver(self.fault_in.due(time.monotonic()))
         for _ in range(max_datagrams):
             try:
                 data, addr = self.sock.recvfrom(65535)
@@ -66,10 +94,30 @@ class Link:
             except OSError:  # e.g. ICMP port unreachable reported on the socket
                 continue
             self.rx_datagrams += 1
+            if self.fault_in is not None:
+                now = time.monotonic()
+                yield from self._deliver(self.fault_in.offer((data, addr), now, now - self.t_start))
+            else:
+                yield from self._deliver([(data, addr)])
+
+    def _deliver(self, items):
+        for data, addr in items:
             msgs = self._parse(data)
             if not msgs:
                 self.rx_bad += 1
                 continue
+            if self.verifier is not None:
+                kept = []
+                for m in msgs:
+                    reason = self.verifier.check(m)
+                    if reason is not None and self.require_signing:
+                        if self.on_reject is not None:
+                            self.on_reject(reason, m, addr)
+                        continue
+                    kept.append(m)
+                msgs = kept
+                if not msgs:          # answers nothing, and the sender does not become a peer
+                    continue
             if addr not in self.peers and len(self.peers) >= MAX_PEERS:
                 oldest = min(self.peers, key=self.peers.get)
                 del self.peers[oldest]

@@ -29,6 +29,11 @@ class Daemon:
         if a.map is None:
             raise ConfigError("command line", "--map", "the daemon needs --map FILE")
         self.inp = resolve_inputs(a, need_goal=False)
+        from ..link.signing import SigningError, link_kwargs
+        try:
+            self.link_kw = link_kwargs(a)
+        except SigningError as exc:
+            raise ConfigError("command line", "--signing-key", str(exc)) from None
         self.link = None
         self.mission: Mission | None = None
         self.ctl: Controller | None = None
@@ -40,7 +45,7 @@ class Daemon:
         if self.link is not None:
             return True
         try:
-            link = open_link(self.a.connect, self.a.backend)
+            link = open_link(self.a.connect, self.a.backend, **self.link_kw)
             link.wait_heartbeat(RECONNECT_S)
         except LinkError as exc:
             if "link" in locals():
@@ -105,7 +110,8 @@ class Daemon:
         cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=a.lockstep,
                             hold_at_goal=True, pos_tol_m=a.pos_tol, vel_tol_mps=a.vel_tol,
                             clearance_margin_m=a.clearance_margin,
-                            lockstep_tolerance_ms=a.lockstep_tolerance_ms)
+                            lockstep_tolerance_ms=a.lockstep_tolerance_ms,
+                            lockstep_resend_s=a.lockstep_resend_ms / 1000.0)
         self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, log=self.log)
         self.log("mission_start", goal=[round(float(x), 3) for x in inp.obstacle_map.to_map_frame(goal_ned)])
 

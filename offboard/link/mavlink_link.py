@@ -46,7 +46,8 @@ class MavlinkLink:
     backend = "pymavlink"
 
     def __init__(self, url: str, *, sysid: int = 1, compid: int = 191,
-                 target_sysid: int | None = None, target_compid: int | None = None):
+                 target_sysid: int | None = None, target_compid: int | None = None,
+                 signing_key: bytes | None = None, require_signing: bool = False):
         self.url = parse_url(url)
         self.sysid, self.compid = int(sysid), int(compid)
         self.target_sysid, self.target_compid = target_sysid, target_compid
@@ -57,6 +58,8 @@ class MavlinkLink:
         self._conn = None
         self._t0 = time.monotonic()
         self._next_heartbeat = 0.0
+        self.signing_key, self.require_signing = signing_key, require_signing   # see signing.py
+        self.peer_filter = self.retry = None                                   # see filters.py
 
     # -- connection -------------------------------------------------------------------------
     def open(self) -> "MavlinkLink":
@@ -67,7 +70,21 @@ class MavlinkLink:
                 autoreconnect=False, dialect="common")
         except (OSError, ValueError) as exc:
             raise LinkError(f"cannot open {self.url.text!r}: {exc}") from None
+        from . import filters, signing
+        self.peer_filter = filters.PeerFilter(self._conn)
+        self.retry = filters.CommandRetry(self._send_command)
+        if self.signing_key is not None:
+            signing.install(self._conn, self.signing_key, self.require_signing)
         return self
+
+    def robustness_stats(self) -> dict:
+        """Peer filter, command retries and signing counts (docs/ROBUSTNESS.md)."""
+        from . import signing
+        out = {"foreign_datagrams_dropped": self.peer_filter.dropped if self.peer_filter else 0,
+               "commands_resent": self.retry.resent if self.retry else 0}
+        if self.signing_key is not None and self._conn is not None:
+            out["signing"] = signing.stats(self._conn)
+        return out
 
     @property
     def local_port(self) -> int:
@@ -106,6 +123,8 @@ class MavlinkLink:
                 self._handle(msg)
                 n += 1
                 continue
+            if self.retry is not None:
+                self.retry.poll()
             remaining = deadline - time.monotonic()
             if n or remaining <= 0:
                 return n
@@ -140,6 +159,8 @@ class MavlinkLink:
             self.state = self.state.updated(landed_state=int(msg.landed_state))
         elif kind == "COMMAND_ACK":
             self.acks.append(Ack(now, int(msg.command), int(msg.result)))
+            if self.retry is not None:
+                self.retry.acked(msg.command)
         elif kind == "EVENT":
             self.events.append((now, f"EVENT id={msg.id} args={list(msg.arguments)[:8]}"))
         elif kind == "STATUSTEXT":
@@ -154,6 +175,8 @@ class MavlinkLink:
             self.target_sysid, self.target_compid = msg.get_srcSystem(), msg.get_srcComponent()
         if not self._is_target(msg):
             return
+        if self.peer_filter is not None:
+            self.peer_filter.lock()
         self.state = self.state.updated(
             custom_mode=int(msg.custom_mode), mode=px4.mode_name(msg.custom_mode),
             armed=bool(msg.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED), t_heartbeat_wall=now)
@@ -169,6 +192,14 @@ class MavlinkLink:
     def command_long(self, command: int, *params: float) -> None:
         p = [float(x) for x in params] + [0.0] * (7 - len(params))
         self._conn.mav.command_long_send(self.target_sysid, self.target_compid, command, 0, *p)
+        if self.retry is not None:
+            self.retry.sent(command, p)
+
+    def _send_command(self, command: int, confirmation: int, p: list) -> None:
+        """A re-send (filters.CommandRetry): same command, confirmation + 1."""
+        if self._conn is not None:
+            self._conn.mav.command_long_send(self.target_sysid, self.target_compid, command,
+                                             confirmation, *p)
 
     def request_streams(self, rates_hz: dict[int, float] | None = None) -> None:
         """SET_MESSAGE_INTERVAL for each telemetry message the companion needs."""

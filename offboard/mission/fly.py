@@ -98,6 +98,12 @@ def run_fly(a, log) -> int:
     except ConfigError as exc:
         print(f"offboard fly: error: {exc}", file=sys.stderr)
         return exit_code(Outcome.CONFIG_ERROR)
+    from ..link.signing import SigningError, link_kwargs, sim_args
+    try:
+        link_kw = link_kwargs(a)
+    except SigningError as exc:
+        print(f"offboard fly: error: {exc}", file=sys.stderr)
+        return exit_code(Outcome.CONFIG_ERROR)
     frame = inp.obstacle_map.frame
     goal_ned = inp.obstacle_map.from_map_frame(inp.goal_map)
     start_ned = inp.obstacle_map.from_map_frame(inp.start_map) if inp.start_map is not None else None
@@ -121,18 +127,20 @@ def run_fly(a, log) -> int:
             url = f"udpin://127.0.0.1:{port}"
             sim = SimProcess(api_port=port, map_path=inp.map_path, vehicle=inp.vehicle_path,
                              start_map=inp.start_map, lockstep=lockstep, airborne=a.airborne,
-                             truth_log=a.sim_truth_log, params=a.sim_param or [])
-            link = open_link(url, a.backend)
+                             truth_log=a.sim_truth_log, params=a.sim_param or [],
+                             extra_args=sim_args(a))
+            link = open_link(url, a.backend, **link_kw)
             sim.start()
         else:
-            link = open_link(a.connect, a.backend)
+            link = open_link(a.connect, a.backend, **link_kw)
         link.wait_heartbeat(a.connect_timeout)
         link.request_streams()
         ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust)
         cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=lockstep,
                             t_max_s=inp.t_max_s, land=a.land, pos_tol_m=inp.pos_tol_m,
                             vel_tol_mps=inp.vel_tol_mps, clearance_margin_m=a.clearance_margin,
-                            lockstep_tolerance_ms=_lockstep_tolerance_ms(a, sim))
+                            lockstep_tolerance_ms=_lockstep_tolerance_ms(a, sim),
+                            lockstep_resend_s=a.lockstep_resend_ms / 1000.0)
         rec = Recorder(frame) if (a.log or a.plot) else None
         mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
         _install_signals(mission)
@@ -198,6 +206,7 @@ def _summary(r, inp, a, lockstep: bool, wall_s: float, link) -> dict:
         "thrust_sent": [fin(r.thrust_min_sent), fin(r.thrust_max_sent)],
         "max_rate_sent_radps": fin(r.max_rate_sent), "rate_saturated_ticks": r.rate_saturated_ticks,
         "events": [e[1] for e in getattr(link, "events", [])][-20:],
+        "link": link.robustness_stats() if hasattr(link, "robustness_stats") else None,
     }
 
 

@@ -36,6 +36,7 @@ class MissionConfig:
     rate_hz: float = 100.0
     lockstep: bool = False
     lockstep_tolerance_ms: float = 0.0       # see LockstepClock
+    lockstep_resend_s: float = 0.1           # LockstepClock's re-send timeout (wall)
     t_max_s: float = 90.0                    # mission time from the first OFFBOARD request
     land: bool = False
     hold_at_goal: bool = False               # daemon: stay in OFFBOARD at the goal
@@ -74,7 +75,8 @@ class Mission:
                  recorder=None, log=None):
         self.link, self.ctl, self.cfg, self.map = link, controller, cfg, obstacle_map
         self.recorder, self.log = recorder, (log or (lambda event, **kw: None))
-        self.clock = (LockstepClock(link, cfg.rate_hz, tolerance_ms=cfg.lockstep_tolerance_ms)
+        self.clock = (LockstepClock(link, cfg.rate_hz, resend_s=cfg.lockstep_resend_s,
+                                    tolerance_ms=cfg.lockstep_tolerance_ms)
                       if cfg.lockstep else RealtimeClock(link, cfg.rate_hz))
         self.margin = (cfg.clearance_margin_m if cfg.clearance_margin_m is not None
                        else float(controller.vehicle.radius_m))

@@ -28,7 +28,7 @@ def free_udp_port(host: str = "127.0.0.1") -> int:
 class SimProcess:
     def __init__(self, *, api_port: int, map_path: str, vehicle: str, start_map, lockstep: bool,
                  airborne: bool = False, truth_log: str | None = None, params: list[str] = (),
-                 gcs_port: int | None = None):
+                 gcs_port: int | None = None, extra_args: list[str] = ()):
         self.api_port = api_port
         self.api_listen = free_udp_port()
         self.gcs_port = gcs_port or free_udp_port()
@@ -43,6 +43,7 @@ class SimProcess:
         args += ["--truth-log", str(truth_log)] if truth_log else []
         for p in params:
             args += ["--param", p]
+        args += [str(x) for x in extra_args]
         self.args = args
         self.proc: subprocess.Popen | None = None
         self.ready: dict | None = None
