@@ -27,6 +27,8 @@ def fly(tmp_path, sim, *args, timeout_s=240):
 
 
 def check_flight(rc, s, sim_summary, sim, map_path, vehicle):
+    print(f"outcome {s['outcome']}: time to goal {s['time_to_goal']} s, min clearance {s['min_clearance']} m, "
+          f"setpoint rate {s['setpoint_rate_hz']} Hz, backend {s['backend']}, lockstep {s['lockstep']}")
     assert rc == 0 and s["outcome"] == "reached" and s["reached"], s
     assert sim_summary["collisions"] == 0
     assert truth_clearance(sim.truth_rows(), map_path) > 0.0
