@@ -53,6 +53,11 @@ def test_daemon_goal_then_a_second_goal_mid_flight(tmp_path):
         assert st["mode"] == "OFFBOARD" and st["phase"] == "at_goal"
         bad = client(addr, "goto", 1e9, "nan", 0)
         assert not bad["ok"]
+        reloaded = client(addr, "reload-map")
+        assert reloaded["ok"] and reloaded["obstacles"] > 0
+        d.signal(signal.SIGHUP)
+        d.wait_line(lambda x: x.get("event") == "map_reloaded" and len([
+            ln for ln in d.err if '"map_reloaded"' in ln]) >= 2, 10)
         d.signal(signal.SIGTERM)
         assert d.wait(20) == 0
         assert any('"held"' in line or '"interrupted"' in line for line in d.err)
