@@ -80,3 +80,24 @@ class CommandRetry:
             entry[1], entry[2] = now, conf + 1
             self.resent += 1
             self.send(cmd, conf + 1, params)
+
+
+MAX_POSITION_M, MAX_SPEED_MPS, MAX_RATE_RADPS = 1e5, 200.0, 100.0
+
+
+def plausible(msg) -> bool:
+    """Telemetry the law may use: finite, physically possible values (a fuzzed or corrupt frame
+    that passed the CRC is dropped here, counted by the link)."""
+    import math
+    kind = msg.get_type()
+    if kind == "LOCAL_POSITION_NED":
+        p, v = (msg.x, msg.y, msg.z), (msg.vx, msg.vy, msg.vz)
+        return all(math.isfinite(x) and abs(x) < MAX_POSITION_M for x in p) and \
+            all(math.isfinite(x) and abs(x) < MAX_SPEED_MPS for x in v)
+    if kind == "ATTITUDE_QUATERNION":
+        q = (msg.q1, msg.q2, msg.q3, msg.q4)
+        w = (msg.rollspeed, msg.pitchspeed, msg.yawspeed)
+        if not all(math.isfinite(x) for x in q + w):
+            return False
+        return abs(math.sqrt(sum(x * x for x in q)) - 1.0) < 0.05 and all(abs(x) < MAX_RATE_RADPS for x in w)
+    return True

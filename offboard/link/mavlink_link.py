@@ -19,6 +19,7 @@ from pymavlink import mavutil  # noqa: E402
 from .. import px4  # noqa: E402
 from .state import VehicleState  # noqa: E402
 from .url import LinkError, parse_url  # noqa: E402
+from . import filters  # noqa: E402
 
 mavlink = mavutil.mavlink
 
@@ -60,6 +61,7 @@ class MavlinkLink:
         self._next_heartbeat = 0.0
         self.signing_key, self.require_signing = signing_key, require_signing   # see signing.py
         self.peer_filter = self.retry = None                                   # see filters.py
+        self.implausible = 0
 
     # -- connection -------------------------------------------------------------------------
     def open(self) -> "MavlinkLink":
@@ -70,7 +72,7 @@ class MavlinkLink:
                 autoreconnect=False, dialect="common")
         except (OSError, ValueError) as exc:
             raise LinkError(f"cannot open {self.url.text!r}: {exc}") from None
-        from . import filters, signing
+        from . import signing
         self.peer_filter = filters.PeerFilter(self._conn)
         self.retry = filters.CommandRetry(self._send_command)
         if self.signing_key is not None:
@@ -81,7 +83,8 @@ class MavlinkLink:
         """Peer filter, command retries and signing counts (docs/ROBUSTNESS.md)."""
         from . import signing
         out = {"foreign_datagrams_dropped": self.peer_filter.dropped if self.peer_filter else 0,
-               "commands_resent": self.retry.resent if self.retry else 0}
+               "commands_resent": self.retry.resent if self.retry else 0,
+               "implausible_telemetry_dropped": self.implausible}
         if self.signing_key is not None and self._conn is not None:
             out["signing"] = signing.stats(self._conn)
         return out
@@ -145,6 +148,9 @@ class MavlinkLink:
         if kind == "BAD_DATA" or self.target_compid is None or not self._is_target(msg):
             if kind == "BAD_DATA" and f"ID {EVENT_MSGID}" in str(getattr(msg, "reason", "")):
                 self.events.append((now, "EVENT (undecoded libevents message)"))
+            return
+        if kind in ("LOCAL_POSITION_NED", "ATTITUDE_QUATERNION") and not filters.plausible(msg):
+            self.implausible += 1            # see filters.plausible
             return
         if kind == "LOCAL_POSITION_NED":
             self.state = self.state.updated(
