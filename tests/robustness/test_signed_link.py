@@ -56,7 +56,7 @@ def _attack(addrs, key, stop, counts):
         while not stop.is_set() and i < 20000:
             for name, mav in (("unsigned", plain), ("bad_signature", wrong), ("replayed", replay)):
                 if name == "replayed":
-                    replay.signing.timestamp = int((time.time() - 1420070400 - 30) * 1e5) + i
+                    replay.signing.timestamp = int((time.time() - 1420070400 - 120) * 1e5) + i   # a captured, 2-min-old frame
                 buf = msgs[i % len(msgs)](mav).pack(mav)
                 for a in addrs:
                     s.sendto(buf, a)
