@@ -1,8 +1,8 @@
 # Rate-level gains for the nanosatellite flown by the companion through the simulator's
 # reaction-wheel rate loop. Slower than the torque-level set: slews are limited to 0.5 rad/s.
 kp: 0.004     # N/m
-kv: 0.253     # N/(m/s). Critically damped with m = 4 kg
-kz1: 0.5      # 1/s. Well below the attitude loop's bandwidth
+kv: 0.05      # N/(m/s). Total damping kv + 1/kz1 = 0.55 (critical 0.25): the chain supplies most of it
+kz1: 2.0      # 1/s. z1 ~ -v/kz1 adds 1/kz1 of damping (0.5 N/(m/s)); 0.5 overdamps 8x and stalls 4.5 m short in 900 s
 kz2: 0.0      # unused
 kobs: 0.3     # N m
 katt: 1.0

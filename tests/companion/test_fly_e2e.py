@@ -53,21 +53,10 @@ def test_forest_lockstep(tmp_path, vehicle, gains):
     assert_nearly_monotone(V1)
 
 
-def _edited(src, dst, key, value):
-    """A copy of a config file with one `key: value` line replaced."""
-    lines = src.read_text().splitlines()
-    dst.write_text("\n".join(f"{ln[:len(ln) - len(ln.lstrip())]}{key}: {value}" if ln.strip().startswith(key + ":")
-                             else ln for ln in lines) + "\n")
-    return dst
-
-
 def test_debris_lockstep(tmp_path):
-    """Two test-only edits, both reported to the owners of the files:
-    kz1 = 2 instead of debris_rate.yaml's 0.5 (with 0.5 the -p_dot term of a_d cancels most of
-    g_d at the satellite's small forces: 4.5 m short after 900 s), and the simulator's physics
-    step 10 ms instead of 4 ms for this slow vehicle (same flight, 3x less wall time)."""
-    gains = _edited(CONFIGS / "gains" / "debris_rate.yaml", tmp_path / "debris_rate.yaml", "kz1", "2.0")
-    vfile = _edited(CONFIGS / "vehicles" / "nanosat.yaml", tmp_path / "nanosat.yaml", "physics_dt_s", "0.01")
+    """The satellite among debris with the repository's configs (debris_rate.yaml, nanosat.yaml)."""
+    gains = CONFIGS / "gains" / "debris_rate.yaml"
+    vfile = CONFIGS / "vehicles" / "nanosat.yaml"
     sim = Sim(tmp_path, CONFIGS / "maps" / "debris.yaml", vfile, [-8.5, -8.5, 0.5], lockstep=True)
     try:
         rc, s, ss, _ = fly(tmp_path, sim, "--scenario", DEBRIS, "--vehicle", vfile, "--gains", gains,
