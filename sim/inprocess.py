@@ -30,8 +30,14 @@ class Trace:
     failure: str | None       # None, or why the run stopped early (e.g. inside an obstacle)
 
 
+def _numpy_step(p, v, R, w, u, ud, tau, u_ddot, dt, m, J, e, f0, c_d):
+    """`step_semi_implicit` (numpy) with the same signature as the compiled `_step_arrays`."""
+    s = step_semi_implicit(RigidBodyState(p, v, R, w, u, ud), tau, u_ddot, dt, m, J, e, f0 - c_d * v)
+    return s.p_ned, s.v_ned, s.R_ned_frd, s.omega_frd, s.u, s.u_dot
+
+
 def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: float,
-        t_max: float, pos_tol: float = 0.1, vel_tol: float = 0.05) -> Trace:
+        t_max: float, pos_tol: float = 0.1, vel_tol: float = 0.05, stepper=_step_arrays) -> Trace:
     """Fly from rest at the start to the goal; stop when within tolerances or at t_max.
 
     Steps with the compiled `sim.dynamics._step_arrays` (the numpy `step_semi_implicit`'s
@@ -63,8 +69,7 @@ def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: 
             reached, t_goal = True, k * dt
             k += 1
             break
-        p, v, R, w, u, ud = _step_arrays(p, v, R, w, u, ud, cmd.tau_frd, cmd.u_ddot, dt, m, J, e,
-                                         f0, c_d)
+        p, v, R, w, u, ud = stepper(p, v, R, w, u, ud, cmd.tau_frd, cmd.u_ddot, dt, m, J, e, f0, c_d)
         if k % 1000 == 999:
             R = reorthonormalize(R)
     else:
@@ -75,38 +80,8 @@ def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: 
 def run_reference(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: float,
                   t_max: float, pos_tol: float = 0.1, vel_tol: float = 0.05) -> Trace:
     """`run` with the numpy stepper `step_semi_implicit` (the loop as first written)."""
-    m = params.mass
-    u0 = float(np.linalg.norm(params.f0_ned))
-    s = RigidBodyState(np.asarray(p_start_ned, float).copy(), np.zeros(3), np.eye(3),
-                       np.zeros(3), u0, 0.0)
-    goal = np.asarray(p_goal_ned, float)
-    n_max = int(np.ceil(t_max / dt)) + 1
-    T, P, V, U = np.empty(n_max), np.empty((n_max, 3)), np.empty((n_max, 3)), np.empty(n_max)
-    TAU, V2, VD = np.empty((n_max, 3)), np.empty(n_max), np.empty(n_max)
-    reached, t_goal, failure, k = False, None, None, 0
-    for k in range(n_max):
-        try:
-            cmd = torque_command(s.p_ned, s.v_ned, s.R_ned_frd, s.omega_frd, s.u, s.u_dot, goal,
-                                 params, obstacles)
-        except InsideObstacleError as exc:
-            failure = f"collision: {exc}"
-            break
-        except ControlLawError as exc:
-            failure = f"control law: {exc}"
-            break
-        T[k], P[k], V[k], U[k] = k * dt, s.p_ned, s.v_ned, s.u
-        TAU[k], V2[k], VD[k] = cmd.tau_frd, cmd.V2, cmd.Vdot2
-        if (np.linalg.norm(s.p_ned - goal) < pos_tol and np.linalg.norm(s.v_ned) < vel_tol):
-            reached, t_goal = True, k * dt
-            k += 1
-            break
-        f_ext = params.f0_ned - params.c_drag * s.v_ned
-        s = step_semi_implicit(s, cmd.tau_frd, cmd.u_ddot, dt, m, params.J, params.e, f_ext)
-        if k % 1000 == 999:
-            s.R_ned_frd = reorthonormalize(s.R_ned_frd)
-    else:
-        k = n_max
-    return Trace(T[:k], P[:k], V[:k], U[:k], TAU[:k], V2[:k], VD[:k], reached, t_goal, failure)
+    return run(p_start_ned, p_goal_ned, params, obstacles, dt, t_max, pos_tol, vel_tol,
+               stepper=_numpy_step)
 
 
 def run_scenario(scenario, pos_tol=None, vel_tol=None, runner=None) -> Trace:
@@ -114,6 +89,6 @@ def run_scenario(scenario, pos_tol=None, vel_tol=None, runner=None) -> Trace:
     spec = scenario.reproduce
     params = LawParams.from_config(spec.vehicle, spec.gains)
     m = scenario.map
-    return (runner or run)(m.from_map_frame(scenario.start_map), m.from_map_frame(scenario.goal_map), params,
-               ObstacleSet.from_map(m), spec.dt_s, spec.t_max_s,
-               pos_tol or scenario.position_tol_m, vel_tol or scenario.velocity_tol_mps)
+    return (runner or run)(m.from_map_frame(scenario.start_map), m.from_map_frame(scenario.goal_map),
+                           params, ObstacleSet.from_map(m), spec.dt_s, spec.t_max_s,
+                           pos_tol or scenario.position_tol_m, vel_tol or scenario.velocity_tol_mps)
