@@ -214,6 +214,8 @@ class Simulator:
     # --- one physics step -----------------------------------------------------------------------
     def _control_input(self):
         c = self.commander
+        if not c.armed or c.crashed or c.nav == "OFFBOARD":
+            self.navigator.idle()        # the next auto mode is entered afresh (Hold: here, not at its old point)
         if not c.armed or c.crashed:
             return np.zeros(3), 0.0, False
         if c.nav == "OFFBOARD":

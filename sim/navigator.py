@@ -56,6 +56,13 @@ class Navigator:
         self.rtl_phase = "climb"
         self.target = np.zeros(3)
 
+    def idle(self) -> None:
+        """Not flying (OFFBOARD, disarmed, crashed): forget the auto mode, so the next one is entered
+        afresh at the vehicle's state then. Without this, Hold after an airborne start (Hold there) and
+        an OFFBOARD flight kept the old Hold point and integral and flew back to the start."""
+        if self.mode:
+            self.reset("")
+
     def _enter(self, mode: str, p: np.ndarray, yaw: float) -> None:
         after_takeoff = self.mode == "AUTO.TAKEOFF" and mode == "AUTO.LOITER"
         target, vel_int = self.target, self.vel_int

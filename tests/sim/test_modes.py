@@ -100,3 +100,34 @@ def test_takeoff_then_hold(start_sim, client_factory):
     assert lp is not None
     hold = c.recv("HEARTBEAT", 6, cond=lambda m: px4.mode_name(m.custom_mode) == "AUTO.LOITER")
     assert hold is not None and abs(c.fresh("LOCAL_POSITION_NED", 2).z + 2.0) < 0.3
+
+
+
+def test_hold_after_offboard_holds_where_entered_not_at_the_airborne_start(start_sim, client_factory):
+    """Regression (issue 5's lossy-forest collisions): after an --airborne start (Hold at the start),
+    an OFFBOARD flight and then Hold, the navigator kept its old Hold point and integral and flew
+    back to the start (through the trees). Hold must hold where it is entered."""
+    import numpy as np
+    from lockstep import Lockstep
+    port = free_udp_port()
+    c = client_factory(f"udpin:127.0.0.1:{port}")
+    start_sim("--lockstep", "--airborne", "--start", "0", "0", "5", api_port=port)
+    c.wait_heartbeat()
+    ls = Lockstep(c)
+    pos = lambda: np.array([(m := ls.last["LOCAL_POSITION_NED"]).x, m.y, m.z])  # noqa: E731
+    ls.hold(1.0, thrust=0.49)
+    assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 0]
+    ls.hold(0.5, thrust=0.49, q=0.3)      # pitch up: accelerates to -x
+    ls.hold(0.5, thrust=0.49, q=-0.3)     # level again
+    ls.hold(1.5, thrust=0.7)              # climb
+    ls.hold(1.0, thrust=0.45)
+    assert c.command(SET_MODE, *px4.do_set_mode_params("AUTO.LOITER"), acks=2) == [0, 0]
+    ls.hold(0.04)
+    p_hold = pos()
+    assert p_hold[2] < -6.0 and np.hypot(*p_hold[:2]) > 0.5, p_hold      # really away from the start
+    worst = 0.0
+    for _ in range(300):                  # 6 s of neutral setpoints: the lockstep clock only
+        ls.hold(0.02)
+        worst = max(worst, float(np.linalg.norm(pos() - p_hold)))
+    assert px4.mode_name(c.fresh("HEARTBEAT", 3).custom_mode) == "AUTO.LOITER"
+    assert worst < 1.5 and np.linalg.norm(pos() - p_hold) < 0.5, (p_hold, pos(), worst)
