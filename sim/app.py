@@ -272,15 +272,18 @@ class Simulator:
         c.events.clear()
         if c.mode != mode_before or c.armed != was_armed:
             self.log.event(f"mode {c.mode} armed {int(c.armed)}")
-        q = frames.rot_to_quat(self.vehicle.state.R_ned_frd)
-        self.log.row(self.t_sim, self.vehicle.state, q, self.vehicle.thrust_n,
-                     [self.thrust_cmd, *self.rates_cmd], c.mode, c.armed, c.landed_state,
-                     self.clearance, self.collision_idx)
+        if self.log.w is not None:
+            q = frames.rot_to_quat(self.vehicle.state.R_ned_frd)
+            self.log.row(self.t_sim, self.vehicle.state, q, self.vehicle.thrust_n,
+                         [self.thrust_cmd, *self.rates_cmd], c.mode, c.armed, c.landed_state,
+                         self.clearance, self.collision_idx)
         self.collision_idx = -1
         st = self.vehicle.state
-        if not (np.all(np.isfinite(st.p_ned)) and np.all(np.isfinite(st.v_ned)) and
-                np.all(np.isfinite(self.rates_cmd)) and math.isfinite(self.thrust_cmd)):
-            self.nonfinite_state += 1
+        # one finiteness test of the sum (inf - inf and nan propagate), exact per element only when it fails
+        if not math.isfinite(float(st.p_ned.sum() + st.v_ned.sum() + self.rates_cmd.sum()) + self.thrust_cmd):
+            if not (np.all(np.isfinite(st.p_ned)) and np.all(np.isfinite(st.v_ned)) and
+                    np.all(np.isfinite(self.rates_cmd)) and math.isfinite(self.thrust_cmd)):
+                self.nonfinite_state += 1
         if not self.cfg.lockstep and self.t_sim + 1e-9 >= self.next_hb:
             self.send_heartbeat()
             self.next_hb += 1.0

@@ -47,6 +47,11 @@ class Schedule:
         self.default = DEFAULT_HZ[link_name]
         self.interval = {k: (1.0 / hz if hz > 0 else None) for k, hz in self.default.items()}
         self.next_due = {k: 0.0 for k in self.interval}
+        self._next_any = 0.0        # earliest next_due of the enabled streams (due()'s fast path)
+
+    def _update_next_any(self) -> None:
+        ts = [self.next_due[k] for k, iv in self.interval.items() if iv is not None]
+        self._next_any = min(ts) if ts else float("inf")
 
     def set_interval(self, name: str, interval_us: float, t: float) -> None:
         if interval_us < 0:
@@ -57,8 +62,11 @@ class Schedule:
         else:
             self.interval[name] = interval_us * 1e-6
         self.next_due[name] = t
+        self._update_next_any()
 
     def due(self, t: float) -> list[str]:
+        if t + 1e-9 < self._next_any:
+            return []
         out = []
         for name, iv in self.interval.items():
             if iv is None:
@@ -67,6 +75,7 @@ class Schedule:
                 out.append(name)
                 nd = self.next_due[name] + iv
                 self.next_due[name] = nd if nd > t else t + iv  # no bursts after a pause
+        self._update_next_any()
         return out
 
 

@@ -5,6 +5,8 @@ the distance from p to the axis is < R + r, and with a sphere (centre c, radius 
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -27,6 +29,15 @@ class World:
 
     def clearance(self, p_ned: np.ndarray) -> tuple[float, int, str]:
         """(surface-to-body clearance m, obstacle index in the file, kind); inf, -1 if none."""
+        if _clearance_nb is not None:       # compiled loop, same expression and tie-breaking
+            c, k, sph = _clearance_nb(np.asarray(p_ned, float), self.cyl_p, self.cyl_a, self.cyl_r,
+                                      self.sph_c, self.sph_r, self.radius)
+            if k < 0:
+                return np.inf, -1, ""
+            return (c, int(self.sph_i[k]), "sphere") if sph else (c, int(self.cyl_i[k]), "cylinder")
+        return self.clearance_numpy(p_ned)
+
+    def clearance_numpy(self, p_ned: np.ndarray) -> tuple[float, int, str]:
         best, idx, kind = np.inf, -1, ""
         if len(self.cyl_r):
             d = p_ned - self.cyl_p
@@ -41,3 +52,35 @@ class World:
             if c[k] < best:
                 best, idx, kind = float(c[k]), int(self.sph_i[k]), "sphere"
         return best, idx, kind
+
+
+try:
+    from numba import njit as _njit
+except ImportError:
+    _njit = None
+
+if _njit is not None:
+    @_njit(cache=True, fastmath=False, nogil=True)
+    def _clearance_nb(p, cyl_p, cyl_a, cyl_r, sph_c, sph_r, radius):
+        """Brute force over the map (tens of thousands of obstacles in ~0.1 ms), first minimum
+        of each kind, a sphere only if strictly nearer. -> (clearance, row, is_sphere)."""
+        best, k_best, sph = np.inf, -1, False
+        for k in range(cyl_r.shape[0]):
+            d0, d1, d2 = p[0] - cyl_p[k, 0], p[1] - cyl_p[k, 1], p[2] - cyl_p[k, 2]
+            al = d0 * cyl_a[k, 0] + d1 * cyl_a[k, 1] + d2 * cyl_a[k, 2]
+            e0, e1, e2 = d0 - al * cyl_a[k, 0], d1 - al * cyl_a[k, 1], d2 - al * cyl_a[k, 2]
+            c = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2) - cyl_r[k] - radius
+            if c < best or k_best < 0:
+                best, k_best = c, k
+        kc = -1
+        bs = np.inf
+        for k in range(sph_r.shape[0]):
+            d0, d1, d2 = p[0] - sph_c[k, 0], p[1] - sph_c[k, 1], p[2] - sph_c[k, 2]
+            c = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2) - sph_r[k] - radius
+            if c < bs or kc < 0:
+                bs, kc = c, k
+        if kc >= 0 and (k_best < 0 or bs < best):
+            best, k_best, sph = bs, kc, True
+        return best, k_best, sph
+else:
+    _clearance_nb = None

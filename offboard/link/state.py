@@ -6,6 +6,7 @@ vehicle's own stamps (time_boot_ms, s): simulated time in lockstep.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -32,8 +33,11 @@ class VehicleState:
 
     @property
     def has_position(self) -> bool:
-        return bool(np.isfinite(self.t_pos_wall) and np.all(np.isfinite(self.p_ned))
-                    and np.all(np.isfinite(self.v_ned)))
+        if not math.isfinite(self.t_pos_wall):
+            return False
+        if math.isfinite(float(self.p_ned.sum() + self.v_ned.sum())):   # fast path, exact below
+            return True
+        return bool(np.all(np.isfinite(self.p_ned)) and np.all(np.isfinite(self.v_ned)))
 
     @property
     def has_attitude(self) -> bool:
@@ -49,4 +53,14 @@ class VehicleState:
         return float(min(self.t_pos_vehicle, self.t_att_vehicle))
 
     def updated(self, **kw) -> "VehicleState":
-        return replace(self, **kw)
+        """dataclasses.replace without re-running __init__ (this is called per message)."""
+        if not _FIELDS.issuperset(kw):
+            return replace(self, **kw)        # raises on the unknown name
+        new = object.__new__(VehicleState)
+        d = new.__dict__
+        d.update(self.__dict__)
+        d.update(kw)
+        return new
+
+
+_FIELDS = frozenset(VehicleState.__dataclass_fields__)

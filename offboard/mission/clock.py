@@ -7,6 +7,7 @@ for LOCAL_POSITION_NED and ATTITUDE_QUATERNION stamped at/after it, re-send on a
 """
 from __future__ import annotations
 
+import gc
 import math
 import time
 
@@ -21,12 +22,29 @@ def _clamped_dt(measured: float, nominal: float) -> float:
 
 
 class RealtimeClock:
+    """One tick per slot of the period grid. A tick starts as soon as fresh telemetry (a newer
+    LOCAL_POSITION_NED and ATTITUDE_QUATERNION, or one of them and `SETTLE_S` without the other)
+    arrives inside the last `WINDOW_S` of its slot, else at the slot's end: never more than one
+    tick per slot, never a tick later than the grid (a missing message never stalls the stream).
+    The grid's phase follows the telemetry slowly (`LOCK_GAIN`, at most `LOCK_STEP_S` a tick) so
+    that a stream at the setpoint rate lands inside the window; at another rate (PX4: attitude
+    ~220 Hz, position ~122 Hz at 250 Hz asked) it simply ticks on the newest data or on time.
+    The last `SPIN_S` before a deadline is busy-polled. The cyclic GC runs (young generations)
+    right after a send, where the period has slack, not at random inside the next tick."""
+
     lockstep = False
+    WINDOW_S, SETTLE_S, SPIN_S = 0.0008, 0.0003, 0.0004
+    LOCK_GAIN, LOCK_STEP_S, LOCK_MARGIN_S = 0.1, 0.0001, 0.0003
+    GC_EVERY = 25
 
     def __init__(self, link, rate_hz: float):
         self.link, self.dt = link, 1.0 / rate_hz
         self._next = time.monotonic()
         self.last_dt, self._t_prev = self.dt, None
+        self._seen = (float("-inf"), float("-inf"))
+        self._ticks = 0
+        self._gc_was = None
+        self.window = min(self.WINDOW_S, 0.5 * self.dt)
 
     def now(self) -> float:
         return time.monotonic()
@@ -41,15 +59,68 @@ class RealtimeClock:
         self._wait()
         self._measure()
 
+    def _stamps(self):
+        st = getattr(self.link, "state", None)
+        return (getattr(st, "t_pos_wall", float("-inf")), getattr(st, "t_att_wall", float("-inf")))
+
     def _wait(self) -> None:
         self._next += self.dt
-        now = time.monotonic()
+        mono, poll = time.monotonic, self.link.poll
+        now = mono()
         if self._next < now - self.dt:         # fell behind by more than a period: resync
             self._next = now
+        self._gc_step(now)
+        deadline = self._next
+        opens = deadline - self.window
+        seen = self._seen
+        first_fresh = None
         while True:
-            self.link.poll(max(0.0, self._next - time.monotonic()))
-            if time.monotonic() >= self._next:
-                return
+            now = mono()
+            if now >= deadline:
+                break
+            pos, att = self._stamps()
+            fresh_p, fresh_a = pos > seen[0], att > seen[1]
+            if fresh_p or fresh_a:
+                newest = max(pos if fresh_p else float("-inf"), att if fresh_a else float("-inf"))
+                if first_fresh is None:
+                    first_fresh = newest
+                if now >= opens and ((fresh_p and fresh_a) or now - first_fresh >= self.SETTLE_S):
+                    self._lock(newest, deadline)
+                    break
+            if now < opens:
+                wake = opens if first_fresh is None else min(opens, deadline - self.SPIN_S)
+            elif first_fresh is not None:
+                wake = min(first_fresh + self.SETTLE_S, deadline - self.SPIN_S)
+            else:
+                wake = deadline - self.SPIN_S
+            if wake - now > 0.0:
+                poll(wake - now)
+            else:
+                poll(0.0)                       # spin: the last SPIN_S, or settling
+        self._seen = self._stamps()
+
+    def _lock(self, arrival: float, deadline: float) -> None:
+        """Move the grid's phase a little toward `arrival + LOCK_MARGIN_S`."""
+        err = (arrival + self.LOCK_MARGIN_S) - deadline
+        self._next += max(-self.LOCK_STEP_S, min(self.LOCK_STEP_S, self.LOCK_GAIN * err))
+
+    def _gc_step(self, now: float) -> None:
+        """Manual young-generation GC right after a send (automatic GC off while ticking)."""
+        if self._gc_was is None:
+            self._gc_was = gc.isenabled()
+            gc.freeze()                        # start-up objects out of the collector's way
+            gc.disable()
+        self._ticks += 1
+        if self._ticks % self.GC_EVERY == 0 and self._next - now > 0.5 * self.dt:
+            gc.collect(1 if self._ticks % (self.GC_EVERY * 10) == 0 else 0)
+
+    def forget(self) -> None:
+        """Streaming stopped: give the automatic GC back."""
+        if self._gc_was is not None:
+            if self._gc_was:
+                gc.enable()
+            gc.unfreeze()
+            self._gc_was = None
 
     def send(self, sp) -> None:
         self.link.send_rates_thrust(sp.omega_frd, sp.thrust, self.link.uptime_ms())

@@ -342,6 +342,22 @@ class Mission:
         self.log("target", climb=on_ground, target_ned=[round(float(x), 3) for x in self.target_ned])
 
     # -- streaming ---------------------------------------------------------------------------
+    def _clearance(self, s) -> float:
+        """Nearest obstacle surface when the law did not give it (nothing in its range, or no law
+        this tick): the controller's spatial index over growing ranges, then the whole map."""
+        if not s.has_position:
+            return float("inf")
+        obs = self.ctl.obstacles
+        if len(obs):
+            r = float(self.ctl.params.obstacle.skip_distance)
+            for _ in range(4):
+                r *= 4.0
+                _, _, c_cyl, c_sph = obs.nearby(s.p_ned, r)
+                if len(c_cyl) or len(c_sph):
+                    return min(float(c_cyl.min()) if len(c_cyl) else float("inf"),
+                               float(c_sph.min()) if len(c_sph) else float("inf"))
+        return float(self.map.clearance_ned(s.p_ned))
+
     def _what_to_send(self, s) -> str:
         """'law', 'neutral' or 'none'. Outside OFFBOARD, lockstep still ticks the clock."""
         if self.phase in LAW_PHASES:
@@ -354,7 +370,7 @@ class Mission:
         what = self._what_to_send(s)
         if what == "none":
             return
-        clearance = float(self.map.clearance_ned(s.p_ned)) if s.has_position else float("inf")
+        clearance = None
         V1 = Vdot1 = float("nan")
         if what == "law":
             flying = self._offboard_confirmed and s.armed and self.phase in (CLIMB, FLY, AT_GOAL)
@@ -370,12 +386,15 @@ class Mission:
                 sp = self.ctl.mapper.neutral()
             else:
                 sp, V1, Vdot1 = tick.setpoint, tick.cmd.V1, tick.cmd.Vdot1
+                clearance = tick.cmd.clearance     # nearest surface among obstacles in range
                 if sp.sanitized:
                     self._abort_with_hold(Outcome.LAW_FAULT, "non-finite setpoint replaced")
                 if self.report.V1_start is None and self.phase in (CLIMB, FLY):
                     self.report.V1_start = V1
         else:
             sp = self.ctl.mapper.neutral()
+        if clearance is None or not clearance < float("inf"):
+            clearance = self._clearance(s)
         if self.phase in (CLIMB, FLY, AT_GOAL):
             if clearance < self.report.min_clearance:
                 self.report.min_clearance = clearance
