@@ -18,13 +18,14 @@ from tests.robustness.rbharness import FOREST_MAP, SIH, FaultSim, companion, tru
 from tests.sim.simharness import Client, Streamer
 
 N_FRAMES = 100_000
+SIM_SENT = 103_000       # loopback UDP drops a few under load (kernel buffer): >= N_FRAMES must arrive
 
 
 def _blast(addr, seed, bound, src, per_s, stop):
     s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sent, t0 = 0, time.monotonic()
     try:
-        for buf in frames(seed, N_FRAMES, bound, src=src):
+        for buf in frames(seed, SIM_SENT, bound, src=src):
             if stop.is_set():
                 break
             s.sendto(buf, addr)
@@ -68,7 +69,7 @@ def test_fuzz_simulator_100k_frames(tmp_path):
         c.close()
     print(f"\nsim fuzz: {out.get('sent')} frames, {secs:.1f} s measured: {n}, summary datagrams "
           f"{ss['datagrams']} bad {ss['bad_datagrams']} rejected setpoints {ss['setpoints_rejected']}")
-    assert out["sent"] == N_FRAMES and ss["datagrams"] >= N_FRAMES
+    assert out["sent"] == SIM_SENT and ss["datagrams"] >= N_FRAMES, (out, ss["datagrams"])
     assert secs - 1.5 <= n["HEARTBEAT"] <= secs + 1.5, (n, secs)
     assert abs(n["ATTITUDE"] / secs - 50.0) <= 5.0, (n, secs)           # API default 50 Hz
     assert ss["setpoints_accepted"] >= 0.95 * 50 * secs                 # the streamer's 50 Hz

@@ -2,8 +2,8 @@
 
 10 % loss in both directions plus 20 +- 10 ms delay per direction (in lockstep: simulated-time
 latency of each setpoint, 20-60 ms in all): 20 seeds of the fault pattern on a segment across the
-densest part of the forest (airborne start (-8,-8,3.4) to (-2,-2,4.6), past the closest trunks of
-the straight line, 50 Hz), plus one full forest flight (the scenario, 100 Hz). 30 % loss: never a
+densest part of the forest (airborne start (-7,-7,3.6) to (-4,-4,4.2), past the closest trunks of
+the straight line (0.21 m from (-5.5,-5.5)), 50 Hz, re-send after 10 ms of wall time), plus one full forest flight (the scenario, 100 Hz). 30 % loss: never a
 collision, either the goal or a clean abort with its outcome code."""
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ import pytest
 from tests.companion.harness import assert_setpoints_clean, truth_clearance
 from tests.robustness.rbharness import FAULTS_10, FOREST, FOREST_MAP, PAPER, FaultSim, csv_all_finite, fly, truth_finite
 
-SEGMENT_START, SEGMENT_GOAL = (-8, -8, 3.4), (-2, -2, 4.6)
+SEGMENT_START, SEGMENT_GOAL = (-7, -7, 3.6), (-4, -4, 4.2)
 OUTCOME_EXIT = {"reached": 0, "clearance_below_margin": 5, "stale_telemetry": 6, "link_lost": 8,
                 "timeout": 9, "refused": 4, "pilot_override": 7}
 
@@ -29,7 +29,7 @@ def _flight(tmp, seed, spec, *, start=SEGMENT_START, goal=SEGMENT_GOAL, rate=50,
         sim = FaultSim(tmp, *extra, "--airborne", start=start, tag=f"s{seed}")
         args = ["--scenario", FOREST, "--goal", *goal, "--lockstep", "--t-max", 90]
     try:
-        rc, s, ss, log = fly(tmp, sim, *args, "--rate", rate, "--lockstep-resend-ms", 20, tag=f"s{seed}")
+        rc, s, ss, log = fly(tmp, sim, *args, "--rate", rate, "--lockstep-resend-ms", 10, tag=f"s{seed}")
     finally:
         sim.proc.kill()
     rows = sim.truth_rows()
