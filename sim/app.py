@@ -1,7 +1,8 @@
 """The simulator process: physics + commander + navigator + MAVLink links, on one clock.
 
 Real time: simulated time follows the wall clock. Lockstep (docs/CONTRACTS.md): simulated time
-advances only when a SET_ATTITUDE_TARGET arrives; HEARTBEAT keeps 1 Hz of wall time.
+advances only when a SET_ATTITUDE_TARGET arrives; HEARTBEAT is sent at 1 Hz of simulated time,
+and at 1 Hz of wall time while the clock stands still (so clients can discover the vehicle).
 """
 from __future__ import annotations
 
@@ -123,6 +124,7 @@ class Simulator:
                       "gcs": Link("gcs", cfg.host, cfg.gcs_listen, cfg.gcs_port)}
         self.sched = {k: telemetry.Schedule(k) for k in self.links}
         self.next_hb = 0.0
+        self.last_hb_wall = -1e9
         self.pending_sp: list = []               # lockstep fault delay: (t_active, n, setpoint)
         self.sim_delay = False
         self.rejected_sender = 0
@@ -204,6 +206,7 @@ class Simulator:
             link.send(msg)
 
     def send_heartbeat(self) -> None:
+        self.last_hb_wall = time.monotonic()
         hb = telemetry.heartbeat(self)
         for link in self.links.values():
             link.send(hb)
@@ -284,7 +287,7 @@ class Simulator:
             if not (np.all(np.isfinite(st.p_ned)) and np.all(np.isfinite(st.v_ned)) and
                     np.all(np.isfinite(self.rates_cmd)) and math.isfinite(self.thrust_cmd)):
                 self.nonfinite_state += 1
-        if not self.cfg.lockstep and self.t_sim + 1e-9 >= self.next_hb:
+        if self.t_sim + 1e-9 >= self.next_hb:        # 1 Hz of simulated time, as PX4 in lockstep
             self.send_heartbeat()
             self.next_hb += 1.0
         for name, sched in self.sched.items():
@@ -364,7 +367,6 @@ class Simulator:
     def run(self) -> None:
         print(self.ready_line(), flush=True)
         wall0 = time.monotonic()
-        next_wall_hb = wall0
         socks = [lk.sock for lk in self.links.values()]
         faulty = [lk for lk in self.links.values() if lk.fault_in is not None]
         while not self.stop:
@@ -372,12 +374,11 @@ class Simulator:
             for lk in faulty:
                 lk.flush_out(now)
             if self.cfg.lockstep:
-                if now >= next_wall_hb:
+                # no HEARTBEAT for 1 s of wall time (the clock stands still, or runs slower than
+                # real time): one more, so clients can discover and keep the vehicle
+                if now - self.last_hb_wall >= 1.0:
                     self.send_heartbeat()
-                    next_wall_hb += 1.0
-                    if next_wall_hb < now:
-                        next_wall_hb = now + 1.0
-                timeout = max(0.0, next_wall_hb - time.monotonic())
+                timeout = max(0.0, self.last_hb_wall + 1.0 - time.monotonic())
             else:
                 n = 0
                 while (self.n_steps + 1) * self.dt <= now - wall0 and n < 25:

@@ -34,43 +34,6 @@ TYPE_MASK_BODY_RATES = mavlink.ATTITUDE_TARGET_TYPEMASK_ATTITUDE_IGNORE   # 128
 EVENT_MSGID = 410   # libevents EVENT; decoded when the dialect knows it, else kept raw
 
 
-try:                                    # pymavlink's own CRC backend when it has it
-    from fastcrc.crc16 import mcrf4xx as _mcrf4xx
-except ImportError:
-    _mcrf4xx = None
-_FAST_TYPES = {cls.id: (cls, bytes((cls.crc_extra,)), cls.unpacker.size, cls.unpacker.unpack,
-                           len(cls.lengths) == sum(cls.lengths))
-               for cls in (mavlink.MAVLink_local_position_ned_message,
-                           mavlink.MAVLink_attitude_quaternion_message)}
-
-
-def _fast_decode(data):
-    """LOCAL_POSITION_NED / ATTITUDE_QUATERNION as pymavlink decodes them, or None (not such a
-    frame, signed, bad length or CRC: pymavlink's parser decides). Both have fields of 4 bytes,
-    so the wire order is the declared order; AQ's trailing array becomes a list."""
-    n = len(data)
-    if n < 12 or data[0] != 0xFD or data[2] != 0 or n != data[1] + 12:
-        return None
-    spec = _FAST_TYPES.get(data[7] | (data[8] << 8) | (data[9] << 16))
-    if spec is None:
-        return None
-    cls, extra, size, unpack, flat = spec
-    ln = data[1]
-    if ln > size:
-        return None
-    crc = data[10 + ln] | (data[11 + ln] << 8)
-    if _mcrf4xx(bytes(data[1:10 + ln]) + extra, 0xFFFF) != crc:
-        return None
-    payload = bytes(data[10:10 + ln])
-    t = unpack(payload + bytes(size - ln) if ln < size else payload)
-    m = cls(*t) if flat else cls(*t[:8], list(t[8:]))
-    m._msgbuf = bytearray(data)
-    m._payload = payload
-    m._crc = crc
-    m._header = mavlink.MAVLink_header(cls.id, 0, data[3], ln, data[4], data[5], data[6])
-    return m
-
-
 @dataclass(frozen=True)
 class Ack:
     t_wall: float
@@ -110,7 +73,6 @@ class MavlinkLink:
         except (OSError, ValueError) as exc:
             raise LinkError(f"cannot open {self.url.text!r}: {exc}") from None
         from . import signing
-        self._fast_rx = isinstance(self._conn, mavutil.mavudp) and _mcrf4xx is not None
         self.peer_filter = filters.PeerFilter(self._conn)
         self.retry = filters.CommandRetry(self._send_command)
         if self.signing_key is not None:
@@ -175,29 +137,11 @@ class MavlinkLink:
                 return n
 
     def _recv_msg(self):
-        """`recv_msg()` of pymavlink's UDP link, with a fast decoder for the two per-tick
-        telemetry messages (an unsigned MAVLink 2 frame alone in its datagram, CRC checked);
-        anything else, a signing key, a callback or bytes left in the parser: pymavlink's path."""
-        c = self._conn
-        mav = c.mav
-        if not self._fast_rx or mav.signing.secret_key is not None or mav.callback is not None \
-                or mav.buf_len() > 0:
-            return c.recv_msg()
-        c.pre_message()
-        data = c.recv()
-        if not data:
-            return None
-        if c.first_byte:
-            c.auto_mavlink_version(data)
-        msg = _fast_decode(data)
-        if msg is None:
-            msg = mav.parse_char(data)
-        else:
-            mav.total_bytes_received += len(data)
-            mav.total_packets_received += 1
-        if msg is not None:
-            c.post_message(msg)
-        return msg
+        """One message through pymavlink's codec (framing, CRC, signing all pymavlink's).
+
+        A hand-written decoder for the two per-tick messages was tried: it saved ~3.4 us a
+        message (~1.5 % of a lockstep cycle), not worth stepping outside the codec."""
+        return self._conn.recv_msg()
 
     def _is_target(self, msg) -> bool:
         return msg.get_srcSystem() == self.target_sysid and msg.get_srcComponent() == self.target_compid
