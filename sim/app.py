@@ -364,7 +364,15 @@ class Simulator:
                            for n, lk in self.links.items() if lk.fault_in is not None} or None,
                 "nonfinite_state": self.nonfinite_state}
 
+    def warm_up(self) -> None:
+        """Compile the physics kernels (or load them from numba's cache) before the clock starts:
+        a first compile takes seconds, which a real-time client would see as a frozen vehicle."""
+        import copy
+        copy.deepcopy(self.vehicle).step(np.zeros(3), 0.0, True, True)
+        self.world.clearance(self.vehicle.state.p_ned)
+
     def run(self) -> None:
+        self.warm_up()
         print(self.ready_line(), flush=True)
         wall0 = time.monotonic()
         socks = [lk.sock for lk in self.links.values()]

@@ -246,3 +246,14 @@ def integrate_f_hat(f_hat_ned, p_ned, p_goal_ned, dt: float, P: LawParams) -> np
     if n > P.f_hat_max:
         f *= P.f_hat_max / n if n > 0 else 0.0
     return f if np.all(np.isfinite(f)) else np.zeros(3)
+
+
+def warm_up(P: LawParams, obs: ObstacleSet) -> None:
+    """Compile the kernels (or load them from numba's cache) now, before a real-time loop needs
+    them: a first call can take seconds, which a 100-250 Hz loop would see as stale telemetry."""
+    far, zero = np.array([1e4, 1e4, -1e4]), np.zeros(3)
+    try:
+        rate_command(far, zero, np.eye(3), 1.0, zero, P, obs, zero)
+        torque_command(far, zero, np.eye(3), zero, 1.0, 0.0, zero, P, obs)
+    except ControlLawError:
+        pass

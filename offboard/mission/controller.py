@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..control import LawParams, ObstacleSet, RateCommand, integrate_f_hat, rate_command
+from ..control import LawParams, ObstacleSet, RateCommand, integrate_f_hat, rate_command, warm_up
 from ..frames import quat_to_rot
 from ..setpoint import RateThrustSetpoint, SetpointMapper
 
@@ -31,6 +31,7 @@ class Controller:
         self.obstacles = ObstacleSet.from_map(obstacle_map)
         self.u_n = self.mapper.hover_u_n if self.mapper.hover_u_n > 0 else self.mapper.u_min_n
         self.f_hat_ned = np.zeros(3)
+        warm_up(self.params, self.obstacles)      # compile before any loop is timed
 
     def reset_thrust(self) -> None:
         """Back to the believed hover thrust (new flight); the integral is kept (same vehicle)."""
