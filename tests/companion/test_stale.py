@@ -4,6 +4,7 @@ parser) that records when setpoints pass and can drop all but HEARTBEAT:
 - a pilot's mode change in real time: the stream stops right after the HEARTBEAT shows it.
 Both backends (MAVSDK re-sends by itself at 20 Hz: this shows it is stopped too).
 """
+import contextlib
 import json
 import socket
 import threading
@@ -72,44 +73,10 @@ class Relay:
         self.to_comp.close()
 
 
-@pytest.mark.parametrize("backend", ["pymavlink", "mavsdk"])
-def test_stale_telemetry_stops_the_stream_and_px4_failsafe_takes_over(tmp_path, backend):
-    comp_port = free_udp_port()
-    relay = Relay(comp_port)
-    sim = Sim(tmp_path, FOREST_MAP, SIH, [-20, -20, 1], lockstep=False, api_port=relay.port)
-    gcs = Gcs(sim.gcs_port)
-    summary = tmp_path / "s.json"
-    c = companion("fly", "--connect", f"udpin://127.0.0.1:{comp_port}", "--map", FOREST_MAP, "--vehicle", SIH,
-                  "--start", -20, -20, 1, "--goal", -14, -20, 3, "--summary", summary, "--quiet", "--backend", backend)
-    try:
-        end = time.monotonic() + 30
-        while time.monotonic() < end and gcs.mode() != "OFFBOARD":
-            pass
-        time.sleep(2.0)
-        t_drop = time.monotonic()
-        relay.drop_from = t_drop
-        rc = c.wait(30)
-        gcs.drain()
-        t_mode_end = time.monotonic() + 5
-        mode = "OFFBOARD"
-        while time.monotonic() < t_mode_end and mode == "OFFBOARD":
-            mode = gcs.mode()
-    finally:
-        c.kill()
-        gcs.close()
-        sim.stop()
-        sim.proc.kill()
-        relay.close()
-    s = json.loads(summary.read_text())
-    assert rc == 6 and s["outcome"] == "stale_telemetry", s
-    last = max(relay.setpoint_times)
-    print(f"last setpoint {last - t_drop:.3f} s after telemetry stopped")
-    assert last - t_drop < 0.5 + 0.15            # 0.5 s staleness + about one period of slack
-    assert mode != "OFFBOARD"                      # the simulator's own failsafe took over
-
-
-@pytest.mark.parametrize("backend", ["pymavlink", "mavsdk"])
-def test_pilot_mode_change_in_real_time_stops_the_stream_at_once(tmp_path, backend):
+@contextlib.contextmanager
+def flying_in_offboard(tmp_path, backend):
+    """Simulator (real time) behind a relay, a GCS, and the companion flying a short leg; yields
+    (relay, gcs, companion, summary path) 2 s after the GCS sees OFFBOARD; cleans up after."""
     comp_port = free_udp_port()
     relay = Relay(comp_port)
     sim = Sim(tmp_path, FOREST_MAP, SIH, [-20, -20, 1], lockstep=False, api_port=relay.port)
@@ -123,6 +90,37 @@ def test_pilot_mode_change_in_real_time_stops_the_stream_at_once(tmp_path, backe
         while time.monotonic() < end and gcs.mode() != "OFFBOARD":
             pass
         time.sleep(2.0)
+        yield relay, gcs, c, summary
+    finally:
+        c.kill()
+        gcs.close()
+        sim.stop()
+        sim.proc.kill()
+        relay.close()
+
+
+@pytest.mark.parametrize("backend", ["pymavlink", "mavsdk"])
+def test_stale_telemetry_stops_the_stream_and_px4_failsafe_takes_over(tmp_path, backend):
+    with flying_in_offboard(tmp_path, backend) as (relay, gcs, c, summary):
+        t_drop = time.monotonic()
+        relay.drop_from = t_drop
+        rc = c.wait(30)
+        gcs.drain()
+        t_mode_end = time.monotonic() + 5
+        mode = "OFFBOARD"
+        while time.monotonic() < t_mode_end and mode == "OFFBOARD":
+            mode = gcs.mode()
+    s = json.loads(summary.read_text())
+    assert rc == 6 and s["outcome"] == "stale_telemetry", s
+    last = max(relay.setpoint_times)
+    print(f"last setpoint {last - t_drop:.3f} s after telemetry stopped")
+    assert last - t_drop < 0.5 + 0.15            # 0.5 s staleness + about one period of slack
+    assert mode != "OFFBOARD"                      # the simulator's own failsafe took over
+
+
+@pytest.mark.parametrize("backend", ["pymavlink", "mavsdk"])
+def test_pilot_mode_change_in_real_time_stops_the_stream_at_once(tmp_path, backend):
+    with flying_in_offboard(tmp_path, backend) as (relay, gcs, c, summary):
         gcs.drain()
         gcs.set_mode("AUTO.LOITER")
         mode, end = "OFFBOARD", time.monotonic() + 5
@@ -130,12 +128,6 @@ def test_pilot_mode_change_in_real_time_stops_the_stream_at_once(tmp_path, backe
             mode = gcs.mode()
         t_seen = time.monotonic()                 # the HEARTBEAT reached both links together
         rc = c.wait(30)
-    finally:
-        c.kill()
-        gcs.close()
-        sim.stop()
-        sim.proc.kill()
-        relay.close()
     s = json.loads(summary.read_text())
     assert rc == 7 and s["outcome"] == "pilot_override", s
     lag = max(relay.setpoint_times) - t_seen
