@@ -499,6 +499,12 @@ class Simulator:
         wall0 = time.monotonic()
         socks = [lk.sock for lk in self.links.values()]
         faulty = [lk for lk in self.links.values() if lk.fault_in is not None]
+        polled: list = []  # what the spinner's last poll found ready
+
+        def _any_ready() -> bool:
+            polled[:] = select.select(socks, [], [], 0)[0]
+            return bool(polled)
+
         while not self.stop:
             now = time.monotonic()
             for lk in faulty:
@@ -519,13 +525,10 @@ class Simulator:
                 t_rel = lk.next_release()
                 if t_rel is not None:
                     timeout = min(timeout, max(0.0, t_rel - time.monotonic()))
-            ready = []
+            polled.clear()
             if self.spinner is not None:
-                def _any():
-                    nonlocal ready
-                    ready = select.select(socks, [], [], 0)[0]
-                    return bool(ready)
-                self.spinner.spin(_any, time.monotonic() + min(timeout, 0.05))
+                self.spinner.spin(_any_ready, time.monotonic() + min(timeout, 0.05))
+            ready = list(polled)
             try:
                 if not ready:
                     ready, _, _ = select.select(socks, [], [], min(timeout, 0.05))
