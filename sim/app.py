@@ -525,10 +525,11 @@ class Simulator:
                 t_rel = lk.next_release()
                 if t_rel is not None:
                     timeout = min(timeout, max(0.0, t_rel - time.monotonic()))
-            polled.clear()
+            ready = []
             if self.spinner is not None:
+                polled.clear()
                 self.spinner.spin(_any_ready, time.monotonic() + min(timeout, 0.05))
-            ready = list(polled)
+                ready = polled
             try:
                 if not ready:
                     ready, _, _ = select.select(socks, [], [], min(timeout, 0.05))
