@@ -28,6 +28,8 @@ VEHICLE = Table("vehicle", "A vehicle file's top level: the companion's model of
     Param("linear_drag_nspm", "float", "N/(m/s)", "the companion's model of linear drag (0: unknown)",
           default=0.0, min=0.0),
     Param("rate_max_radps", "float[3]", "rad/s", "[roll, pitch, yaw] rate setpoint limits", min=0.0, gt=True),
+    Param("tilt_max_deg", "float", "deg", "largest tilt the companion may command (PX4's MPC_TILTMAX_AIR)",
+          default=45.0, min=0.0, max=90.0, gt=True),
     Param("radius_m", "float", "m", "collision radius (clearance margins)", min=0.0),
     Param("position_error_m", "float", "m", "bound on the autopilot's position-estimate error (safety margin)",
           default=0.0, min=0.0),

@@ -12,6 +12,7 @@ thrust_min: 0.05                   # keep the rotors spinning; PX4 idles near th
 thrust_max: 0.95                   # leave 5 % for the rate loop's attitude authority
 linear_drag_nspm: 0.0              # the paper's model has no drag
 rate_max_radps: [6.0, 6.0, 3.5]    # small airframe: roll/pitch 344 deg/s, yaw 200 deg/s (MC_YAWRATE_MAX)
+tilt_max_deg: 45.0                 # as PX4's MPC_TILTMAX_AIR default
 radius_m: 0.15                     # rotor tip to centre
 
 # Owned by the simulator (sim/profile.py documents every key): a small quad X with SIH's model.

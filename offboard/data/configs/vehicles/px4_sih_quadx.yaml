@@ -11,6 +11,7 @@ thrust_min: 0.05
 thrust_max: 0.95
 linear_drag_nspm: 1.0              # SIH_KDV: the companion cancels it in the law (RATE_LOOP_NOTES)
 rate_max_radps: [3.84, 3.84, 3.49] # MC_ROLLRATE_MAX = MC_PITCHRATE_MAX 220 deg/s, MC_YAWRATE_MAX 200 deg/s
+tilt_max_deg: 45.0                 # MPC_TILTMAX_AIR: the envelope the companion keeps in offboard rate control
 radius_m: 0.25                     # SIH_L_ROLL 0.2 m arm + rotor
 position_error_m: 0.5              # EKF2 horizontal position error on SIH, p95 (docs/COMPANION.md "Safety margin")
 
