@@ -102,6 +102,8 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--sim-arg", action="append", default=[], metavar="FLAG",
                    help="bundled simulator: one more flag, e.g. --sim-arg=--no-odometry")
     f.add_argument("--verbose", action="store_true", help="one JSON line per mission event on stderr")
+    f.add_argument("--no-route", action="store_true",
+                   help="fly the bare law straight at the goal (no global route; docs/ROUTE.md)")
 
     d = sub.add_parser("daemon", help="long-running: takes goals over a local control socket")
     _common_flight(d)

@@ -38,8 +38,6 @@ GAINS = Table("gains", "A gains file: the control law's gains (configs/gains/*.y
     Param("sphere_ramp", "bool", "", "smooth the sphere term's switch-on over |v| in [delta, 2 delta]",
           default=False),
     _g("kobs_surface", "N", "obstacle gain of planes, boxes, capsules, ellipsoids (0: kobs)", 0.0),
-    _g("kbrake", "N s", "braking term: damping kbrake S_kd(rbrake - s - eps) / s near every surface (0: off)", 0.0),
-    _g("rbrake", "m", "braking term's reach from the grown surface (at most rd)", 0.0),
 ))
 
 Gains = GAINS.dataclass("Gains", __name__)

@@ -188,47 +188,6 @@ def gyro_kernel(p, v, a, jk, cyl_point, cyl_axis, cyl_radius, ic, sph_center, sp
 
 
 @njit(**_OPT)
-def _brake_gain(s, kb, rb, eps, k_d):
-    """b = kb S_kd(rb - s - eps) / s on a scalar jet of the surface distance s (docs/ENVELOPE.md)."""
-    sig = _ssig((rb - s[0] - eps, -s[1], -s[2]), k_d)
-    b = _smul(sig, _srecip(s))
-    return (kb * b[0], kb * b[1], kb * b[2])
-
-
-@njit(**_OPT)
-def brake_kernel(p, v, a, jk, cyl_point, cyl_axis, cyl_radius, ic, sph_center, sph_radius, isp,
-                 kb, rb, eps, k_d, prims):
-    """The braking term D p_dot, D = (sum_i b_i(s_i)) I, with its two time derivatives, over the
-    cylinders `ic`, the spheres `isp` and the primitives in range; and sum_i b_i (the damping it
-    adds, N/(m/s)). Symmetric and positive: it only removes energy (docs/ENVELOPE.md)."""
-    P = ((p[0], p[1], p[2]), (v[0], v[1], v[2]), (a[0], a[1], a[2]))
-    V = ((v[0], v[1], v[2]), (a[0], a[1], a[2]), (jk[0], jk[1], jk[2]))
-    B = (0.0, 0.0, 0.0)
-    for n in range(ic.shape[0]):
-        i = ic[n]
-        o = (cyl_point[i, 0], cyl_point[i, 1], cyl_point[i, 2])
-        ax = (cyl_axis[i, 0], cyl_axis[i, 1], cyl_axis[i, 2])
-        d = _proj_perp((_sub(o, P[0]), _scl(-1.0, P[1]), _scl(-1.0, P[2])), ax)
-        rho = _ssqrt(_vdot(d, d))
-        B = _sadd(B, _brake_gain((rho[0] - cyl_radius[i], rho[1], rho[2]), kb, rb, eps, k_d))
-    for n in range(isp.shape[0]):
-        i = isp[n]
-        o = (sph_center[i, 0], sph_center[i, 1], sph_center[i, 2])
-        d = (_sub(o, P[0]), _scl(-1.0, P[1]), _scl(-1.0, P[2]))
-        rho = _ssqrt(_vdot(d, d))
-        B = _sadd(B, _brake_gain((rho[0] - sph_radius[i], rho[1], rho[2]), kb, rb, eps, k_d))
-    kind, center, axes, half, radius, offset, ip, bias, kappa, v0, kobs_s = prims
-    for n in range(ip.shape[0]):
-        i = ip[n]
-        c = (center[i, 0], center[i, 1], center[i, 2])
-        h = (half[i, 0], half[i, 1], half[i, 2])
-        s, _ = prim_surface(P, kind[i], c, axes[i], h, radius[i], offset[i], kappa)
-        B = _sadd(B, _brake_gain(s, kb, rb, eps, k_d))
-    out = _svmul(B, V)
-    return out, B[0]
-
-
-@njit(**_OPT)
 def _mv(R, x):
     """R @ x for a 3x3 array and a 3-tuple."""
     return (R[0, 0] * x[0] + R[0, 1] * x[1] + R[0, 2] * x[2],
@@ -279,13 +238,12 @@ def goal_kernel(ep, v, acc, kp, L):
 @njit(**_OPT)
 def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a, c_d, kp, goal_sat,
                kv, kz1, kz2, u_floor, cyl_point, cyl_axis, cyl_radius, ic, sph_center, sph_radius, isp,
-               delta, kobs, katt, kreg, lam, eps, k_d, k_e, rd, ramp, prims, kb, rb):
+               delta, kobs, katt, kreg, lam, eps, k_d, k_e, rd, ramp, prims):
     """The law in one compiled call (see law.py for the equations).
 
     full=True: the paper's chain -> (tau[3], u_ddot, V2, Vdot2, z1[3], z2[3]).
     full=False: mapping (c) -> (omega[3], u_dot, V1, Vdot1, z1[3], g_d[3]); w_a, ud ignored.
-    Returned as one flat array of 14 numbers; out[12] = 1 when an input was not finite, out[13] the
-    braking terms' damping sum_i b_i (0 with kb = 0).
+    Returned as one flat array of 14 numbers; out[12] = 1 when an input was not finite.
     """
     out = np.empty(14)
     ok = math.isfinite(u) and math.isfinite(ud)
@@ -315,12 +273,6 @@ def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a,
     phi = gyro_kernel(np.array(p), np.array(v), np.array(acc), np.array(jerk), cyl_point, cyl_axis,
                       cyl_radius, ic, sph_center, sph_radius, isp, speed > delta, kobs, katt,
                       kreg, lam, eps, k_d, k_e, rd, ramp, delta, prims)
-    damp = 0.0                     # sum of the braking terms' b_i: extra damping, N/(m/s)
-    if kb > 0.0:
-        brk, damp = brake_kernel(np.array(p), np.array(v), np.array(acc), np.array(jerk), cyl_point,
-                                 cyl_axis, cyl_radius, ic, sph_center, sph_radius, isp, kb, rb, eps, k_d,
-                                 prims)
-        _acc(phi, brk)
     ep = _sub(p, goal)
     grad, grad1, grad2, phi_goal = goal_kernel(ep, v, acc, kp, goal_sat)
     f_dot = _scl(-c_d, acc)
@@ -341,14 +293,14 @@ def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a,
         gyro = _cross(Jw, w)
         tau = (J[0] * wd[0] - gyro[0], J[1] * wd[1] - gyro[1], J[2] * wd[2] - gyro[2])
         V = phi_goal + 0.5 * (m * _dot(v, v) + _dot(z1, z1) + _dot(z2, z2))
-        Vd = -(kv + damp) * _dot(v, v) - kz1 * _dot(z1, z1) - kz2 * _dot(z2, z2)
+        Vd = -kv * _dot(v, v) - kz1 * _dot(z1, z1) - kz2 * _dot(z2, z2)
         first, scalar, last = tau, u_ddot, z2
     else:
         c1 = _mtv(R, a_d)
         first = _scl(1.0 / _guard(u, u_floor), _cross(e, c1))
         scalar = _dot(e, c1)
         V = phi_goal + 0.5 * (m * _dot(v, v) + _dot(z1, z1))
-        Vd = -(kv + damp) * _dot(v, v) - kz1 * _dot(z1, z1)
+        Vd = -kv * _dot(v, v) - kz1 * _dot(z1, z1)
         last = g_d
     for k in range(3):
         out[k] = first[k]
@@ -356,7 +308,7 @@ def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a,
         out[9 + k] = last[k]
     out[3], out[4], out[5] = scalar, V, Vd
     out[12] = 0.0
-    out[13] = damp
+    out[13] = 0.0
     return out
 
 

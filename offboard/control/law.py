@@ -56,8 +56,7 @@ class LawParams:
         op = ObstacleParams(kobs=gains.kobs, katt=gains.katt, kreg=gains.kreg, lam=gains.lam,
                             delta=gains.delta, eps=gains.eps, k_d=gains.k_d, k_e=gains.k_e,
                             rd=gains.rd, sphere_ramp=gains.sphere_ramp,
-                            kobs_surface=getattr(gains, "kobs_surface", 0.0),
-                            kbrake=getattr(gains, "kbrake", 0.0), rbrake=getattr(gains, "rbrake", 0.0))
+                            kobs_surface=getattr(gains, "kobs_surface", 0.0))
         return cls(mass=m, J=np.asarray(vehicle.inertia_kgm2, float),
                    e=np.asarray(vehicle.thrust_axis_frd, float),
                    f0_ned=np.array([0.0, 0.0, m * g]), c_drag=vehicle.linear_drag_nspm,
@@ -189,7 +188,7 @@ def _kernel(full, args, P: LawParams, obs: ObstacleSet, ic, isp, ip):
                       P.kp, P.goal_saturation_m, P.kv, P.kz1, P.kz2, P.u_floor, obs.cyl_point, obs.cyl_axis,
                       obs.cyl_radius, ic, obs.sph_center, obs.sph_radius, isp, op.delta, op.kobs,
                       op.katt, op.kreg, op.lam, op.eps, op.k_d, op.k_e, op.rd, op.sphere_ramp,
-                      obs.kernel_prims(ip, op), op.kbrake, min(op.rbrake, op.rd))
+                      obs.kernel_prims(ip, op))
 
 
 def torque_command_reference(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned,

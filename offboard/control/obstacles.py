@@ -46,8 +46,6 @@ class ObstacleParams:
     rd: float
     sphere_ramp: bool = False   # E4 option: smooth ramp of the sphere term over |v| in [delta, 2 delta]
     kobs_surface: float = 0.0   # kobs of the format-2 primitives (0: kobs); docs/OBSTACLES.md "Gain"
-    kbrake: float = 0.0         # braking term b = kbrake S_kd(rbrake - s - eps) / s (0: off); docs/ENVELOPE.md
-    rbrake: float = 0.0         # m, from the grown surface; <= rd (the obstacles in range are rd's)
 
     @property
     def kobs_prims(self) -> float:

@@ -139,6 +139,22 @@ def run_fly(a, log) -> int:
     goal_ned = inp.obstacle_map.from_map_frame(inp.goal_map)
     start_ned = inp.obstacle_map.from_map_frame(inp.start_map) if inp.start_map is not None else None
     _note_reduced_margins(inp, safety_margin(a, inp.vehicle), (start_ned, goal_ned))
+    route, plan_s = None, None
+    if not getattr(a, "no_route", False) and start_ned is not None:
+        from .routing import NoRouteError, plan_for
+        try:
+            route, plan_s = plan_for(inp.obstacle_map, safety_margin(a, inp.vehicle), start_ned, goal_ned)
+        except NoRouteError as exc:
+            print(f"offboard fly: error: no route: {exc}", file=sys.stderr)
+            if a.summary:
+                write_json_atomic(a.summary, {"outcome": Outcome.NO_ROUTE.value, "reason": str(exc),
+                                              "reached": False, "setpoints_sent": 0,
+                                              "exit_code": exit_code(Outcome.NO_ROUTE)}, sort_keys=True)
+            return exit_code(Outcome.NO_ROUTE)
+        if not a.quiet:
+            print(f"offboard fly: route: {len(route.waypoints_ned)} waypoints, {route.length_m:.1f} m, "
+                  f"clear of the grown surfaces by {route.min_clear_m:.2f} m, planned in {plan_s:.2f} s "
+                  f"on a {route.resolution_m:g} m grid", file=sys.stderr)
     bundled = a.connect is None
     lockstep = (not a.realtime) if bundled else a.lockstep
     if a.backend == "mavsdk" and lockstep:
@@ -179,6 +195,10 @@ def run_fly(a, log) -> int:
         rec = Recorder(frame) if (a.log or a.plot) else None
         mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
         mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle))
+        if route is not None:
+            from ..route import RouteFollower
+            g = inp.gains
+            mission.follower = RouteFollower(route, ctl.obstacles, kp=g.kp, L=g.goal_saturation_m, kv=g.kv)
         _install_signals(mission)
         n0 = [0, time.monotonic()]
         on_tick = (lambda ms: _status_line(ms, t0, n0)) if sys.stderr.isatty() and not a.quiet else None
@@ -189,6 +209,9 @@ def run_fly(a, log) -> int:
             sys.stderr.write("\n")
         summary = _summary(report, inp, a, lockstep, wall, link)
         summary["certificate"] = mission.certificate.summary()
+        if route is not None:
+            summary["route"] = dict(route.as_dict(inp.obstacle_map.to_map_frame), plan_s=round(plan_s, 3),
+                                    switches=mission.follower.switches)
         sp = getattr(mission.clock, "spinner", None)
         if sp is not None:      # lockstep's waits: spun (a core was free) or blocked at once
             summary["lockstep_spin"] = {"spin_us": round(sp.spin_s * 1e6, 1), "waits_spun": sp.spun,

@@ -69,6 +69,7 @@ class MissionConfig:
     mode_timeout_s: float = 3.0              # heartbeats come at 1 Hz
     land_timeout_s: float = 60.0
     takeoff_alt_m: float = 2.0               # climb height when no start point is given
+    route_update_s: float = 0.1              # the route follower's subgoal is re-chosen at most this often
 
 
 @dataclass
@@ -116,6 +117,8 @@ class Mission:
         self._needs_climb = False
         self._interrupt: str | None = None
         self._held_since: float | None = None   # dwell timer of the climb / goal criteria
+        self.follower = None           # optional route.RouteFollower: the law's goal is its subgoal
+        self._t_route = -1e9
 
     # -- helpers -----------------------------------------------------------------------------
     def _enter(self, phase: str) -> None:
@@ -325,7 +328,7 @@ class Mission:
         elif self.phase == FLY:
             if self._t_fly is None:
                 self._t_fly = self.clock.now()
-            self.target_ned = self.goal_ned
+            self.target_ned = self._subgoal(s)
             if self._held(s, self.goal_ned, cfg.pos_tol_m, cfg.vel_tol_mps) >= cfg.dwell_s:
                 self.report.reached = True
                 self.report.time_to_goal = round(self._held_since - self._t_fly, 3)
@@ -351,6 +354,18 @@ class Mission:
                 landed = s.landed_state == LANDED_ON_GROUND
                 self._finish(Outcome.LANDED if landed else Outcome.TIMEOUT,
                              "landed" if landed else "landing not finished in time")
+
+    def _subgoal(self, s) -> np.ndarray:
+        """The route follower's subgoal (re-chosen every route_update_s), else the goal."""
+        f = self.follower
+        if f is None or not s.has_position:
+            return self.goal_ned
+        now = self.clock.now()
+        f.obs = self.ctl.obstacles                 # the law's surfaces (rebuilt when margins are fitted)
+        if now - self._t_route >= self.cfg.route_update_s:
+            f.update(s.p_ned)
+            self._t_route = now
+        return f.subgoal_ned
 
     def _fit_margin(self, points, pad_ned=None) -> None:
         for label, growth in self.ctl.fit_margin(points, pad_ned):

@@ -8,7 +8,7 @@ kv: 2.0       # N/(m/s). Damping ratio kv / (2 sqrt(kp m)) = 1.0 (SIH's drag is 
 kz1: 6.0      # 1/s. ~0.55 of the SIH rate loop's ~11 rad/s bandwidth: clean; 8-12 saturated rotors
 kz2: 0.0      # unused by the rate-level chain
 kobs: 2.0     # N m
-kobs_surface: 6.0   # N m. Planes, boxes, capsules, ellipsoids: flying square at a flat face needs a 90-degree turn; the closest approach is s0 exp(-m V / (c kobs_surface)) (docs/OBSTACLES.md), ~0.35 s0 at 3 m/s
+kobs_surface: 2.0   # N m. Planes, boxes, capsules, ellipsoids, the ground: as kobs. 6 (for flying square at a face with no way round) made the law's near-face demands exceed PX4's rates in a 2 m gap (281 saturated ticks, a crash); the route (docs/ROUTE.md) now takes the way round, and at 2 every envelope scene flies unsaturated (docs/ENVELOPE.md)
 katt: 1.0
 kreg: 0.1
 lam: 0.1      # m/s

@@ -1,0 +1,7 @@
+"""Global routes over the map's exact geometry (docs/ROUTE.md): plan, then fly by subgoals."""
+from .follow import RouteFollower
+from .grid import VoxelGrid, build_grid, grid_extent
+from .planner import NoRouteError, Route, RouteParams, law_clearance, plan_route, segment_law_clearance
+
+__all__ = ["RouteFollower", "VoxelGrid", "build_grid", "grid_extent", "NoRouteError", "Route", "RouteParams",
+           "law_clearance", "plan_route", "segment_law_clearance"]

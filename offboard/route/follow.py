@@ -1,0 +1,94 @@
+"""Flying a route with the law: the law's goal is a subgoal on the route, moved forward only, at a
+distance ahead that sets the speed (docs/ROUTE.md, "Following a route").
+
+The route is sampled every `sample_m`, each sample with the law's clearance to the grown surfaces.
+At each update, for the vehicle at p:
+  sigma_p   the arclength of the nearest sample, searched forward from the last one (monotone);
+  s_gov     the smallest clearance of the route over the next `look_m` and at p itself;
+  v_lim     min(v_max, v_min + c_v s_gov): the speed the law may reach there;
+  D         the distance ahead at which the law's pull (pseudo-Huber, kp, L) balances its damping
+            kv at v_lim: pull(D) = kv v_lim, capped at d_max;
+  sigma_g   max(previous sigma_g, the farthest sample within sigma_p + D in line of sight of p).
+The goal is fixed between updates, so the law's V1 (or V2) about it is non-increasing between
+them; sigma_g only grows and the route is finite, so from the last update on the goal is the
+route's end and the law's own convergence applies. Pure: no clock, no I/O.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .planner import Route, law_clearance, segment_law_clearance
+from .search import segment_clear
+
+
+def pull_distance(v_lim: float, kp: float, L: float, kv: float, d_max: float) -> float:
+    """Distance to the goal at which the goal pull kp e / sqrt(1 + e^2/L^2) (or kp e with L <= 0)
+    equals kv v_lim: the law then settles at v_lim. d_max when the pull cannot reach it."""
+    F = kv * v_lim
+    if L <= 0.0:
+        return min(d_max, F / kp)
+    x = F / (kp * L)
+    if x >= 1.0:
+        return d_max
+    return min(d_max, L * x / math.sqrt(1.0 - x * x))
+
+
+class RouteFollower:
+    def __init__(self, route: Route, obs, *, kp: float, L: float, kv: float, v_max: float = 2.0,
+                 v_min: float = 0.3, c_v: float = 2.0, d_max: float = 12.0, look_m: float = 3.0,
+                 sample_m: float = 0.25, los_clear_m: float | None = None, check_step_m: float = 0.1):
+        self.route, self.obs = route, obs
+        self.kp, self.L, self.kv = float(kp), float(L), float(kv)
+        self.v_max, self.v_min, self.c_v, self.d_max = float(v_max), float(v_min), float(c_v), float(d_max)
+        self.look_m, self.step = float(look_m), float(check_step_m)
+        wps = np.asarray(route.waypoints_ned, float)
+        pts, sig = [wps[0]], [0.0]
+        for a, b in zip(wps[:-1], wps[1:]):
+            L_seg = float(np.linalg.norm(b - a))
+            n = max(1, int(math.ceil(L_seg / sample_m)))
+            for t in np.arange(1, n + 1) / n:
+                pts.append(a + t * (b - a))
+                sig.append(sig[-1] + L_seg / n)
+        self.pts, self.sigma = np.array(pts), np.array(sig)
+        self.clear = np.array([law_clearance(obs, q, 5.0) for q in self.pts])
+        self.los_clear_m = min(0.3, 0.8 * route.min_clear_m) if los_clear_m is None else float(los_clear_m)
+        self.i_p = 0                   # nearest sample (monotone)
+        self.i_g = 0                   # subgoal sample (monotone)
+        self.switches = 0              # updates that moved the subgoal
+        self.v_lim = self.v_max
+
+    @property
+    def subgoal_ned(self) -> np.ndarray:
+        return self.pts[self.i_g]
+
+    @property
+    def done(self) -> bool:
+        return self.i_g == len(self.pts) - 1
+
+    def visible(self, p_ned, q_ned) -> bool:
+        g = self.route.grid
+        if g is not None and not segment_clear(g.occ, g.origin_ned, g.h, p_ned, q_ned, True):
+            return False
+        return segment_law_clearance(self.obs, p_ned, q_ned, self.step) >= self.los_clear_m
+
+    def update(self, p_ned) -> np.ndarray:
+        """The subgoal for the vehicle at p (NED)."""
+        p = np.asarray(p_ned, float)
+        n = len(self.pts)
+        w = min(n, self.i_p + 1 + int(self.look_m / max(1e-9, self.sigma[-1] / max(1, n - 1))) + 40)
+        d = np.linalg.norm(self.pts[self.i_p:w] - p, axis=1)
+        self.i_p += int(np.argmin(d))
+        ahead = self.sigma <= self.sigma[self.i_p] + self.look_m
+        s_gov = min(float(self.clear[self.i_p:][ahead[self.i_p:]].min()), law_clearance(self.obs, p, 5.0))
+        self.v_lim = min(self.v_max, self.v_min + self.c_v * max(0.0, s_gov))
+        D = pull_distance(self.v_lim, self.kp, self.L, self.kv, self.d_max)
+        j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + D, side="right")) - 1
+        j = max(self.i_g, min(n - 1, j))
+        while j > self.i_g and not self.visible(p, self.pts[j]):
+            j -= max(1, (j - self.i_g) // 4)
+        if j != self.i_g:
+            self.i_g = j
+            self.switches += 1
+        return self.pts[self.i_g]

@@ -1,0 +1,211 @@
+"""The voxel grid the route is planned on: the map's exact obstacles grown by the safety margin.
+
+A voxel is *blocked* when its centre is inside some grown obstacle (exact distance from the
+centre to the true surface below that obstacle's growth, `offboard.geometry`), below the route's
+floor height above the ground, or outside the map's bounds less the margin; *near* when it is
+free but within `comfort_m` more of a grown surface (the search pays extra there, so a route
+keeps its distance where the map leaves room). Frames: NED throughout, metres.
+
+Every voxel centre is tested against every obstacle whose grown bounding box reaches it
+(infinite cylinders and planes are clipped to the grid), compiled: the cost grows with the
+voxels the obstacles cover, not with voxels x obstacles.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .. import geometry as geo
+
+_OPT = dict(cache=True, fastmath=False, nogil=True)
+
+FREE, NEAR, BLOCKED = np.uint8(0), np.uint8(1), np.uint8(2)
+
+
+@dataclass(frozen=True)
+class VoxelGrid:
+    origin_ned: np.ndarray   # (3,) centre of voxel (0, 0, 0)
+    h: float                 # voxel edge, m
+    occ: np.ndarray          # (nx, ny, nz) uint8: FREE, NEAR or BLOCKED
+
+    @property
+    def shape(self) -> tuple:
+        return self.occ.shape
+
+    @property
+    def nbytes(self) -> int:
+        return int(self.occ.nbytes)
+
+    def index(self, p_ned) -> tuple:
+        """Voxel index (rounded) of a point; may lie outside the grid."""
+        q = np.rint((np.asarray(p_ned, float) - self.origin_ned) / self.h).astype(np.int64)
+        return int(q[0]), int(q[1]), int(q[2])
+
+    def center(self, ijk) -> np.ndarray:
+        return self.origin_ned + self.h * np.asarray(ijk, float)
+
+    def inside(self, ijk) -> bool:
+        return all(0 <= int(ijk[k]) < self.occ.shape[k] for k in range(3))
+
+
+def grid_extent(obstacle_map, points_ned, pad_m: float, z_pad_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) NED of the region to plan in: the map's bounds when it has them, else the box of
+    the points (start, goal, take-off) and of the bounded obstacles near them, padded; vertically
+    from the ground (or the lowest point less the pad) to the highest point or obstacle top plus
+    `z_pad_m`."""
+    pts = np.array([p for p in points_ned if p is not None], float).reshape(-1, 3)
+    lo, hi = pts.min(axis=0) - pad_m, pts.max(axis=0) + pad_m
+    m = obstacle_map
+    boxes = []
+    pr = m.prims
+    finite = pr.kind != geo.PLANE
+    if finite.any():
+        r = geo.prim_bounding_radius(pr.kind[finite], pr.half[finite], pr.radius[finite])
+        boxes.append(np.stack([pr.center[finite] - r[:, None], pr.center[finite] + r[:, None]], axis=1))
+    if len(m.sph_radius):
+        boxes.append(np.stack([m.sph_center_ned - m.sph_radius[:, None], m.sph_center_ned + m.sph_radius[:, None]],
+                              axis=1))
+    if boxes:
+        b = np.concatenate(boxes)
+        # obstacles that overlap the points' horizontal box widen it (a building the way goes round)
+        near = np.all((b[:, 0, :2] <= hi[:2]) & (b[:, 1, :2] >= lo[:2]), axis=1)
+        if near.any():
+            lo[:2] = np.minimum(lo[:2], b[near, 0, :2].min(axis=0) - pad_m)
+            hi[:2] = np.maximum(hi[:2], b[near, 1, :2].max(axis=0) + pad_m)
+            lo[2] = min(lo[2], float(b[near, 0, 2].min()) - z_pad_m)    # NED: up is -z
+    lo[2] = min(lo[2], float(pts[:, 2].min()) - z_pad_m)
+    if m.ground_z_ned is not None:
+        hi[2] = float(m.ground_z_ned)
+    if m.bounds_ned is not None:
+        lo, hi = np.maximum(lo, m.bounds_ned[0]), np.minimum(hi, m.bounds_ned[1])
+        if m.ground_z_ned is not None:
+            hi[2] = min(hi[2], float(m.ground_z_ned))
+    return lo, hi
+
+
+def build_grid(obstacle_map, growth: np.ndarray, lo_ned, hi_ned, h: float, comfort_m: float,
+               floor_m: float) -> VoxelGrid:
+    """Occupancy of the region [lo, hi] at voxel edge h. `growth`: each obstacle's margin in
+    `ObstacleMap.clearances_ned`'s order (the law's fitted margins); `floor_m`: the height above
+    the ground below which the route may not go."""
+    lo, hi = np.asarray(lo_ned, float), np.asarray(hi_ned, float)
+    n = np.maximum(1, np.floor((hi - lo) / h).astype(np.int64) + 1)
+    occ = np.zeros((int(n[0]), int(n[1]), int(n[2])), np.uint8)
+    m = obstacle_map
+    ncyl, nsph = len(m.cyl_radius), len(m.sph_radius)
+    g = np.asarray(growth, float)
+    pr = m.prims
+    _mark_cylinders(occ, lo, h, m.cyl_point_ned, m.cyl_axis_ned, m.cyl_radius, g[:ncyl], comfort_m)
+    _mark_spheres(occ, lo, h, m.sph_center_ned, m.sph_radius, g[ncyl:ncyl + nsph], comfort_m)
+    if len(pr):
+        rb = geo.prim_bounding_radius(pr.kind, pr.half, pr.radius)
+        _mark_prims(occ, lo, h, pr.kind, pr.center, pr.axes, pr.half, pr.radius, rb, g[ncyl + nsph:], comfort_m)
+    if m.ground_z_ned is not None:
+        _mark_below(occ, lo, h, float(m.ground_z_ned) - floor_m, float(m.ground_z_ned) - floor_m - comfort_m)
+    return VoxelGrid(lo.copy(), float(h), occ)
+
+
+@njit(**_OPT)
+def _set(occ, i, j, k, c, margin, comfort):
+    if c < margin:
+        occ[i, j, k] = 2
+    elif c < margin + comfort and occ[i, j, k] == 0:
+        occ[i, j, k] = 1
+
+
+@njit(**_OPT)
+def _range(lo_item, hi_item, lo, h, n):
+    a = int(math.ceil((lo_item - lo) / h))
+    b = int(math.floor((hi_item - lo) / h))
+    return max(a, 0), min(b, n - 1)
+
+
+@njit(**_OPT)
+def _mark_box_region(occ, lo, h, blo, bhi):
+    """Index ranges of the voxel centres inside [blo, bhi]."""
+    i0, i1 = _range(blo[0], bhi[0], lo[0], h, occ.shape[0])
+    j0, j1 = _range(blo[1], bhi[1], lo[1], h, occ.shape[1])
+    k0, k1 = _range(blo[2], bhi[2], lo[2], h, occ.shape[2])
+    return i0, i1, j0, j1, k0, k1
+
+
+@njit(**_OPT)
+def _mark_cylinders(occ, lo, h, point, axis, radius, growth, comfort):
+    hi = lo + h * np.array([occ.shape[0] - 1.0, occ.shape[1] - 1.0, occ.shape[2] - 1.0])
+    for n in range(radius.shape[0]):
+        reach = radius[n] + growth[n] + comfort + h
+        # the axis's segment inside the grid box (slab clipping), widened by the reach
+        t0, t1 = -1e30, 1e30
+        for k in range(3):
+            a = axis[n, k]
+            if abs(a) < 1e-12:
+                if point[n, k] < lo[k] - reach or point[n, k] > hi[k] + reach:
+                    t0, t1 = 1.0, 0.0
+            else:
+                ta, tb = (lo[k] - reach - point[n, k]) / a, (hi[k] + reach - point[n, k]) / a
+                t0, t1 = max(t0, min(ta, tb)), min(t1, max(ta, tb))
+        if t0 > t1:
+            continue
+        blo = np.empty(3)
+        bhi = np.empty(3)
+        for k in range(3):
+            e0, e1 = point[n, k] + t0 * axis[n, k], point[n, k] + t1 * axis[n, k]
+            blo[k], bhi[k] = min(e0, e1) - reach, max(e0, e1) + reach
+        i0, i1, j0, j1, k0, k1 = _mark_box_region(occ, lo, h, blo, bhi)
+        p = np.empty(3)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                for k in range(k0, k1 + 1):
+                    p[0], p[1], p[2] = lo[0] + h * i, lo[1] + h * j, lo[2] + h * k
+                    _set(occ, i, j, k, geo.cylinder_distance(p, point[n], axis[n], radius[n]), growth[n], comfort)
+
+
+@njit(**_OPT)
+def _mark_spheres(occ, lo, h, center, radius, growth, comfort):
+    for n in range(radius.shape[0]):
+        reach = radius[n] + growth[n] + comfort + h
+        i0, i1, j0, j1, k0, k1 = _mark_box_region(occ, lo, h, center[n] - reach, center[n] + reach)
+        p = np.empty(3)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                for k in range(k0, k1 + 1):
+                    p[0], p[1], p[2] = lo[0] + h * i, lo[1] + h * j, lo[2] + h * k
+                    _set(occ, i, j, k, geo.sphere_distance(p, center[n], radius[n]), growth[n], comfort)
+
+
+@njit(**_OPT)
+def _mark_prims(occ, lo, h, kind, center, axes, half, radius, rbound, growth, comfort):
+    big = np.array([1e30, 1e30, 1e30])
+    for n in range(kind.shape[0]):
+        if kind[n] == geo.PLANE:
+            i0, i1, j0, j1, k0, k1 = _mark_box_region(occ, lo, h, -big, big)
+        else:
+            reach = rbound[n] + growth[n] + comfort + h
+            i0, i1, j0, j1, k0, k1 = _mark_box_region(occ, lo, h, center[n] - reach, center[n] + reach)
+        p = np.empty(3)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                for k in range(k0, k1 + 1):
+                    p[0], p[1], p[2] = lo[0] + h * i, lo[1] + h * j, lo[2] + h * k
+                    _set(occ, i, j, k, geo.prim_distance(p, kind[n], center[n], axes[n], half[n], radius[n]),
+                         growth[n], comfort)
+
+
+@njit(**_OPT)
+def _mark_below(occ, lo, h, z_floor, z_comfort):
+    """NED: blocked where z > z_floor (too low), near where z > z_comfort."""
+    for k in range(occ.shape[2]):
+        z = lo[2] + h * k
+        if z > z_floor:
+            v = 2
+        elif z > z_comfort:
+            v = 1
+        else:
+            continue
+        for i in range(occ.shape[0]):
+            for j in range(occ.shape[1]):
+                if occ[i, j, k] < v:
+                    occ[i, j, k] = v

@@ -1,0 +1,145 @@
+"""The global route: a collision-free way from the start to the goal over the map's exact
+geometry grown by the safety margin, or the reason none exists (docs/ROUTE.md).
+
+Method: A* on a voxel grid of the grown free space (`grid.py`, `search.py`: compiled), a
+clearance preference (voxels within `comfort_m` of a grown surface cost `near_cost` more per
+metre), then string pulling: each waypoint is joined to the farthest later one in line of sight,
+and every final segment is checked on the law's own surfaces (`ObstacleSet`, sampled every 5 cm)
+to keep `min_clear_m` from them. Pure computation: no I/O, no clock (the caller times it).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .grid import BLOCKED, NEAR, VoxelGrid, build_grid, grid_extent
+from .search import astar, segment_clear
+
+
+class NoRouteError(ValueError):
+    """No collision-free route at the margin; `narrowest` describes the bottleneck when known."""
+
+    def __init__(self, message: str, narrowest: dict | None = None):
+        super().__init__(message)
+        self.narrowest = narrowest
+
+
+@dataclass(frozen=True)
+class RouteParams:
+    resolution_m: float = 0.25     # voxel edge; coarsened (and said) when the grid would pass max_voxels
+    max_voxels: int = 24_000_000
+    comfort_m: float = 0.5         # extra clearance the route prefers beyond the margin
+    near_cost: float = 2.0         # extra cost per metre inside that band
+    floor_m: float = 0.5           # the route stays this high above the ground
+    pad_m: float = 3.0             # the planning region around the start, goal and nearby obstacles
+    check_step_m: float = 0.05     # exact segment check: sample spacing
+    min_clear_m: float = 0.05      # ... clearance kept from the law's grown surfaces
+    max_expansions: int = 60_000_000
+
+
+@dataclass
+class Route:
+    waypoints_ned: np.ndarray          # (n, 3): start ... goal
+    length_m: float
+    min_clear_m: float                 # smallest clearance of the segments to the grown surfaces (law's)
+    resolution_m: float
+    grid_shape: tuple
+    grid_bytes: int
+    expanded: int
+    grid: VoxelGrid = field(repr=False, default=None)
+
+    def as_dict(self, to_map=None) -> dict:
+        conv = (lambda p: p) if to_map is None else to_map
+        return {"waypoints": [[round(float(x), 3) for x in conv(p)] for p in self.waypoints_ned],
+                "length_m": round(self.length_m, 3), "min_clear_m": round(self.min_clear_m, 3),
+                "resolution_m": self.resolution_m, "grid_shape": list(self.grid_shape),
+                "grid_mb": round(self.grid_bytes / 1e6, 2), "expanded": int(self.expanded)}
+
+
+def law_clearance(obs, p_ned, reach: float) -> float:
+    """The law's surface distance from p to the nearest grown surface (the ground included),
+    inf beyond `reach`."""
+    _, _, c_cyl, c_sph = obs.nearby(p_ned, reach)
+    best = min([math.inf, *c_cyl.tolist(), *c_sph.tolist()])
+    if len(obs.pr_kind):
+        _, c_pr = obs.nearby_prims(p_ned, reach)
+        if len(c_pr):
+            best = min(best, float(c_pr.min()))
+    return best
+
+
+def segment_law_clearance(obs, a, b, step: float, reach: float = 2.0) -> float:
+    """Smallest law surface distance along a -> b, sampled every `step`."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    n = max(1, int(math.ceil(float(np.linalg.norm(b - a)) / step)))
+    best = math.inf
+    for t in np.linspace(0.0, 1.0, n + 1):
+        best = min(best, law_clearance(obs, a + t * (b - a), reach))
+    return best
+
+
+def _free_voxel_near(grid: VoxelGrid, p, max_r: int = 3):
+    """The voxel of p, or the nearest non-blocked voxel within max_r voxels (start and goal may
+    sit in a voxel whose centre is blocked when they are close to a surface)."""
+    i, j, k = grid.index(p)
+    best, best_d = None, math.inf
+    for di in range(-max_r, max_r + 1):
+        for dj in range(-max_r, max_r + 1):
+            for dk in range(-max_r, max_r + 1):
+                q = (i + di, j + dj, k + dk)
+                if grid.inside(q) and grid.occ[q] != BLOCKED:
+                    d = float(np.linalg.norm(grid.center(q) - p))
+                    if d < best_d:
+                        best, best_d = q, d
+    return best
+
+
+def _shortcut(grid: VoxelGrid, obs, pts: np.ndarray, P: RouteParams) -> np.ndarray:
+    """String pulling: from each kept point, the farthest later point in line of sight (grid, no
+    NEAR voxels crossed where the points themselves are clear of them; then the law's exact
+    surfaces)."""
+    out = [pts[0]]
+    i, n = 0, len(pts)
+    while i < n - 1:
+        j_best = i + 1
+        lo, hi = i + 1, n - 1
+        # farthest visible: scan down from the end (cheap grid test first)
+        for j in range(hi, lo, -1):
+            allow_near = grid.occ[grid.index(pts[j])] == NEAR or grid.occ[grid.index(pts[i])] == NEAR
+            if segment_clear(grid.occ, grid.origin_ned, grid.h, pts[i], pts[j], allow_near) and \
+                    segment_law_clearance(obs, pts[i], pts[j], P.check_step_m) >= P.min_clear_m:
+                j_best = j
+                break
+        out.append(pts[j_best])
+        i = j_best
+    return np.array(out)
+
+
+def plan_route(obstacle_map, obs, growth, start_ned, goal_ned, params: RouteParams = RouteParams(),
+               extra_points=()) -> Route:
+    """Route from start to goal (NED). `obs`: the law's grown ObstacleSet (for the exact checks);
+    `growth`: each obstacle's margin (clearances_ned order). Raises NoRouteError."""
+    P = params
+    start, goal = np.asarray(start_ned, float), np.asarray(goal_ned, float)
+    lo, hi = grid_extent(obstacle_map, [start, goal, *extra_points], P.pad_m, max(2.0, P.pad_m / 1.5))
+    h = P.resolution_m
+    while np.prod(np.floor((hi - lo) / h) + 1) > P.max_voxels:
+        h *= 1.25
+    h = round(h, 4)
+    grid = build_grid(obstacle_map, growth, lo, hi, h, P.comfort_m, P.floor_m)
+    vs, vg = _free_voxel_near(grid, start), _free_voxel_near(grid, goal)
+    if vs is None or vg is None:
+        which = "start" if vs is None else "goal"
+        raise NoRouteError(f"the {which} is inside the grown obstacles or the route's floor "
+                           f"({P.floor_m:g} m above the ground) on the {h:g} m grid")
+    path, expanded = astar(grid.occ, np.array(vs, np.int64), np.array(vg, np.int64), P.near_cost,
+                           P.max_expansions)
+    if len(path) == 0:
+        raise NoRouteError(f"no collision-free route on the {h:g} m grid ({expanded} voxels searched)")
+    pts = np.vstack([start, grid.origin_ned + h * path.astype(float), goal])
+    wps = _shortcut(grid, obs, pts, P)
+    clear = min(segment_law_clearance(obs, a, b, P.check_step_m) for a, b in zip(wps[:-1], wps[1:]))
+    length = float(np.sum(np.linalg.norm(np.diff(wps, axis=0), axis=1)))
+    return Route(wps, length, clear, h, grid.shape, grid.nbytes, int(expanded), grid)

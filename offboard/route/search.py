@@ -1,0 +1,154 @@
+"""A* on the voxel grid (26-connected, compiled) and line of sight between points of the grid.
+
+Edge cost: the step's length, times (1 + near_cost) when it ends in a NEAR voxel. The heuristic
+is the Euclidean distance to the goal (admissible for these costs), so the path found is the
+cheapest on the grid. Voxels are numbered i * ny * nz + j * nz + k.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+_OPT = dict(cache=True, fastmath=False, nogil=True)
+
+
+@njit(**_OPT)
+def _push(heap_f, heap_v, n, f, v):
+    i = n
+    heap_f[i], heap_v[i] = f, v
+    while i > 0:
+        par = (i - 1) >> 1
+        if heap_f[par] <= heap_f[i]:
+            break
+        heap_f[par], heap_f[i] = heap_f[i], heap_f[par]
+        heap_v[par], heap_v[i] = heap_v[i], heap_v[par]
+        i = par
+    return n + 1
+
+
+@njit(**_OPT)
+def _pop(heap_f, heap_v, n):
+    f, v = heap_f[0], heap_v[0]
+    n -= 1
+    heap_f[0], heap_v[0] = heap_f[n], heap_v[n]
+    i = 0
+    while True:
+        a, b = 2 * i + 1, 2 * i + 2
+        s = i
+        if a < n and heap_f[a] < heap_f[s]:
+            s = a
+        if b < n and heap_f[b] < heap_f[s]:
+            s = b
+        if s == i:
+            break
+        heap_f[s], heap_f[i] = heap_f[i], heap_f[s]
+        heap_v[s], heap_v[i] = heap_v[i], heap_v[s]
+        i = s
+    return f, v, n
+
+
+@njit(**_OPT)
+def astar(occ, start, goal, near_cost, max_expansions):
+    """Cheapest 26-connected path of free (or near) voxels from `start` to `goal` (index
+    triples). Returns (path (n, 3) int64 voxel indices, start first; empty if none), expanded
+    count. The start and goal voxels must not be BLOCKED (the caller checks)."""
+    nx, ny, nz = occ.shape
+    N = nx * ny * nz
+    g = np.full(N, np.inf, np.float32)
+    parent = np.full(N, -1, np.int64)
+    closed = np.zeros(N, np.uint8)
+    cap = 1 << 20
+    heap_f = np.empty(cap, np.float64)
+    heap_v = np.empty(cap, np.int64)
+    s = start[0] * ny * nz + start[1] * nz + start[2]
+    t = goal[0] * ny * nz + goal[1] * nz + goal[2]
+    gi, gj, gk = goal[0], goal[1], goal[2]
+    g[s] = 0.0
+    n = _push(heap_f, heap_v, 0, 0.0, s)
+    expanded = 0
+    steps = np.empty((26, 3), np.int64)
+    lens = np.empty(26)
+    c = 0
+    for di in range(-1, 2):
+        for dj in range(-1, 2):
+            for dk in range(-1, 2):
+                if di == 0 and dj == 0 and dk == 0:
+                    continue
+                steps[c, 0], steps[c, 1], steps[c, 2] = di, dj, dk
+                lens[c] = math.sqrt(di * di + dj * dj + dk * dk)
+                c += 1
+    found = False
+    while n > 0:
+        _, v, n = _pop(heap_f, heap_v, n)
+        if closed[v]:
+            continue
+        closed[v] = 1
+        expanded += 1
+        if v == t:
+            found = True
+            break
+        if expanded > max_expansions:
+            break
+        i, rem = v // (ny * nz), v % (ny * nz)
+        j, k = rem // nz, rem % nz
+        gv = g[v]
+        for c in range(26):
+            a, b, d = i + steps[c, 0], j + steps[c, 1], k + steps[c, 2]
+            if a < 0 or b < 0 or d < 0 or a >= nx or b >= ny or d >= nz:
+                continue
+            o = occ[a, b, d]
+            if o == 2:
+                continue
+            w = a * ny * nz + b * nz + d
+            if closed[w]:
+                continue
+            cost = lens[c] * (1.0 + near_cost if o == 1 else 1.0)
+            ng = gv + cost
+            if ng < g[w]:
+                g[w] = ng
+                parent[w] = v
+                hx, hy, hz = a - gi, b - gj, d - gk
+                f = ng + math.sqrt(hx * hx + hy * hy + hz * hz)
+                if n >= heap_f.shape[0]:           # grow the heap
+                    nf = np.empty(2 * heap_f.shape[0], np.float64)
+                    nv = np.empty(2 * heap_f.shape[0], np.int64)
+                    nf[:n] = heap_f[:n]
+                    nv[:n] = heap_v[:n]
+                    heap_f, heap_v = nf, nv
+                n = _push(heap_f, heap_v, n, f, w)
+    if not found:
+        return np.zeros((0, 3), np.int64), expanded
+    count = 1
+    v = t
+    while v != s:
+        v = parent[v]
+        count += 1
+    path = np.empty((count, 3), np.int64)
+    v = t
+    for q in range(count - 1, -1, -1):
+        i, rem = v // (ny * nz), v % (ny * nz)
+        path[q, 0], path[q, 1], path[q, 2] = i, rem // nz, rem % nz
+        v = parent[v]
+    return path, expanded
+
+
+@njit(**_OPT)
+def segment_clear(occ, origin, h, a, b, allow_near):
+    """True when every voxel the segment a -> b (NED points) passes through, sampled every h/4,
+    is inside the grid and free (or near, with allow_near)."""
+    d0, d1, d2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    L = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    n = max(1, int(math.ceil(4.0 * L / h)))
+    lim = 0 if not allow_near else 1
+    for s in range(n + 1):
+        t = s / n
+        i = int(math.floor((a[0] + t * d0 - origin[0]) / h + 0.5))
+        j = int(math.floor((a[1] + t * d1 - origin[1]) / h + 0.5))
+        k = int(math.floor((a[2] + t * d2 - origin[2]) / h + 0.5))
+        if i < 0 or j < 0 or k < 0 or i >= occ.shape[0] or j >= occ.shape[1] or k >= occ.shape[2]:
+            return False
+        if occ[i, j, k] > lim:
+            return False
+    return True
