@@ -81,6 +81,21 @@ def quat_to_rot(q_wxyz: np.ndarray) -> np.ndarray:
     ])
 
 
+def tilt_deg(q_wxyz) -> float:
+    """Tilt of a body FRD -> NED attitude: the angle between body z and NED down (0 level, 180
+    inverted), degrees: cos = R[2, 2] = (w^2 - x^2 - y^2 + z^2) / |q|^2.
+
+    >>> round(tilt_deg((math.cos(0.25), math.sin(0.25), 0.0, 0.0)), 6)   # rolled 0.5 rad
+    28.64789
+    """
+    w, x, y, z = (float(c) for c in q_wxyz)
+    n2 = w * w + x * x + y * y + z * z
+    if not (n2 > 1e-18 and math.isfinite(n2)):
+        return math.nan
+    c = (w * w - x * x - y * y + z * z) / n2
+    return math.degrees(math.acos(1.0 if c > 1.0 else -1.0 if c < -1.0 else c))
+
+
 def rot_to_quat(R: np.ndarray) -> np.ndarray:
     """Unit quaternion (w, x, y, z) with w >= 0 of a rotation matrix (Shepperd's method; on
     Python floats: this runs per telemetry message)."""

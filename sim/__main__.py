@@ -45,6 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="drop everything both ways for DURATION s from START s of wall time after start "
                         "(offboard+START: after the vehicle first entered OFFBOARD)")
     r.add_argument("--fault-seed", type=int, default=0, help="seed of the fault pattern")
+    r.add_argument("--thrust-loss", default=None, metavar="AT_S[:DURATION_S]",
+                   help="vehicle fault: every motor stops at simulated time AT_S (for DURATION_S, default for good)")
     r.add_argument("--fault-delay-clock", choices=("auto", "wall", "sim"), default="auto",
                    help="delays in wall time, or (lockstep) as simulated-time setpoint latency; auto: "
                         "wall in real time, sim in lockstep")
@@ -76,6 +78,8 @@ def _robustness(args) -> dict:
           "outages": [faults.parse_outage(o) for o in args.outage], "fault_seed": args.fault_seed,
           "fault_delay_clock": args.fault_delay_clock,
           "accept_sysids": tuple(args.accept_sysid), "accept_compids": tuple(args.accept_compid)}
+    if args.thrust_loss:
+        kw["thrust_loss_at_s"], kw["thrust_loss_s"] = faults.parse_thrust_loss(args.thrust_loss)
     links = tuple(x.strip() for x in args.fault_links.split(",") if x.strip())
     if not links or set(links) - {"api", "gcs"}:
         raise faults.FaultError(f"--fault-links {args.fault_links!r}: expected api, gcs or api,gcs")

@@ -68,6 +68,9 @@ class SimConfig:
     turbulence: object = 0.0
     wind_seed: int = 0
     wind_altitude_m: float = 5.0
+    # a vehicle fault: every motor stops at this simulated time (s since start) for thrust_loss_s
+    thrust_loss_at_s: float | None = None
+    thrust_loss_s: float = math.inf
     estimator: str | None = None                 # off | px4_sih; None: the vehicle's sim.estimator
     estimator_seed: int = 1
     odometry: bool = True                        # False: a link without ODOMETRY (--no-odometry)
@@ -139,6 +142,7 @@ class Simulator:
         self.stats = SetpointStats()
         self.nonfinite_state = 0                 # physics steps with a non-finite state or command
         self.collisions = 0
+        self._thrust_lost = False
         self.ground_strikes = 0
         self.clearance = float("inf")
         self.collision_idx = -1
@@ -319,6 +323,12 @@ class Simulator:
         while self.pending_sp and self.pending_sp[0][0] <= self.t_sim + 1e-9:
             self.setpoint = heapq.heappop(self.pending_sp)[2]
         rates, thrust, done = self._control_input()
+        t_loss = self.cfg.thrust_loss_at_s
+        if t_loss is not None and t_loss <= self.t_sim < t_loss + self.cfg.thrust_loss_s:
+            if not self._thrust_lost:
+                self._thrust_lost = True
+                self.log.event(f"fault: thrust lost at {self.t_sim:.3f} s")
+            thrust = 0.0              # every motor stops (a fault only the simulator knows of)
         self.rates_cmd, self.thrust_cmd = np.asarray(rates, float), float(thrust)
         if self.wind is not None:
             self.vehicle.wind_ned = self.wind.at(self.t_sim)
@@ -395,9 +405,9 @@ class Simulator:
         self.collision_idx = -1
         self.clearance = min(self.clearance, 0.0)
         p_map = frames.ned_to_map(self.vehicle.state.p_ned, self.frame)
-        self.commander.crash(f"Ground strike at {', '.join(f'{x:.2f}' for x in p_map)} ({self.frame}): "
-                             f"descending {vz:.2f} m/s (max {z_max:g}), horizontal {vxy:.2f} m/s "
-                             f"(max {xy_max:g}): crashed")
+        self.log.event(f"ground strike at {', '.join(f'{x:.2f}' for x in p_map)} ({self.frame}): descending "
+                       f"{vz:.2f} m/s (max {z_max:g}), horizontal {vxy:.2f} m/s (max {xy_max:g}): crashed")
+        self.commander.crash(f"Crash: ground strike, {vz:.1f} m/s down {vxy:.1f} m/s across")   # STATUSTEXT: 50 chars
         self.vehicle.disable()
 
     def _check_collision(self) -> None:
@@ -409,8 +419,8 @@ class Simulator:
             self.collisions += 1
             self.collision_idx = idx
             p_map = frames.ned_to_map(self.vehicle.state.p_ned, self.frame)
-            self.commander.crash(f"Collision with {kind} at "
-                                 f"{', '.join(f'{x:.2f}' for x in p_map)} ({self.frame}): crashed")
+            self.log.event(f"collision with {kind} at {', '.join(f'{x:.2f}' for x in p_map)} ({self.frame}): crashed")
+            self.commander.crash(f"Crash: collision with {kind}"[:50])
             self.vehicle.disable()
 
     # --- setpoints ------------------------------------------------------------------------------

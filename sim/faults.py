@@ -220,3 +220,15 @@ class Channel:
             th = self._held[1] + REORDER_HOLD_S
             t = th if t is None else min(t, th)
         return t
+
+
+def parse_thrust_loss(text: str) -> tuple[float, float]:
+    """`AT_S[:DURATION_S]` -> (at, duration); FaultError naming --thrust-loss otherwise."""
+    parts = text.split(":")
+    try:
+        vals = [float(x) for x in parts]
+    except ValueError:
+        vals = []
+    if len(vals) not in (1, 2) or not all(math.isfinite(x) and x >= 0 for x in vals):
+        raise FaultError(f"--thrust-loss {text!r}: expected AT_S or AT_S:DURATION_S, seconds >= 0")
+    return vals[0], (vals[1] if len(vals) == 2 else math.inf)

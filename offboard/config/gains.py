@@ -38,6 +38,10 @@ GAINS = Table("gains", "A gains file: the control law's gains (configs/gains/*.y
     Param("sphere_ramp", "bool", "", "smooth the sphere term's switch-on over |v| in [delta, 2 delta]",
           default=False),
     _g("kobs_surface", "N", "obstacle gain of planes, boxes, capsules, ellipsoids (0: kobs)", 0.0),
+    Param("envelope", "bool", "", "companion: limit the desired thrust vector to the vehicle's tilt_max_deg "
+          "and the descent floor below (docs/ENVELOPE.md)", default=True),
+    _g("a_down_max_mps2", "m/s^2", "companion: fastest downward acceleration the law may ask", 4.9),
+    _g("h_stop_m", "m", "companion: a descent is braked to stop this high above the ground", 0.5),
 ))
 
 Gains = GAINS.dataclass("Gains", __name__)

@@ -11,6 +11,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .envelope import envelope_kernel
+
 _OPT = dict(cache=True, fastmath=False, nogil=True)
 
 
@@ -238,12 +240,15 @@ def goal_kernel(ep, v, acc, kp, L):
 @njit(**_OPT)
 def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a, c_d, kp, goal_sat,
                kv, kz1, kz2, u_floor, cyl_point, cyl_axis, cyl_radius, ic, sph_center, sph_radius, isp,
-               delta, kobs, katt, kreg, lam, eps, k_d, k_e, rd, ramp, prims):
+               delta, kobs, katt, kreg, lam, eps, k_d, k_e, rd, ramp, prims, env):
     """The law in one compiled call (see law.py for the equations).
 
     full=True: the paper's chain -> (tau[3], u_ddot, V2, Vdot2, z1[3], z2[3]).
-    full=False: mapping (c) -> (omega[3], u_dot, V1, Vdot1, z1[3], g_d[3]); w_a, ud ignored.
-    Returned as one flat array of 14 numbers; out[12] = 1 when an input was not finite.
+    full=False: mapping (c) -> (omega[3], u_dot, V1, Vdot1, z1[3], g_d[3]); w_a, ud ignored; with
+    env[0] > 0 the envelope (envelope.py) limits g_d: env = (on, g, tilt_max, a_down_max, ground_z,
+    h_stop, up_max).
+    Returned as one flat array of 14 numbers; out[12] = 1 when an input was not finite, out[13]
+    the envelope's activity (0: g_d untouched).
     """
     out = np.empty(14)
     ok = math.isfinite(u) and math.isfinite(ud)
@@ -278,6 +283,12 @@ def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a,
     f_dot = _scl(-c_d, acc)
     g_d = _sub(_sub(_scl(-1.0, grad), _scl(kv, v)), _add(f, _t(phi[0])))
     g_d_dot = _sub(_sub(_scl(-1.0, grad1), _scl(kv, acc)), _add(f_dot, _t(phi[1])))
+    activity, extra = 0.0, 0.0
+    if not full and env[0] > 0.0:      # the envelope (envelope.py): the rate-level chain only
+        gd_s, gdd_s, activity = envelope_kernel(g_d, g_d_dot, p, v, acc, m, env[1], env[2], env[3], env[4],
+                                                env[5], env[6])
+        extra = _dot(v, _sub(gd_s, g_d))       # p_dot . (g_d_sat - g_d): the envelope's share of dV1/dt
+        g_d, g_d_dot = gd_s, gdd_s
     z1 = _sub(g, g_d)
     a_d = _sub(_sub(g_d_dot, v), _scl(kz1, z1))
     if full:
@@ -300,7 +311,7 @@ def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a,
         first = _scl(1.0 / _guard(u, u_floor), _cross(e, c1))
         scalar = _dot(e, c1)
         V = phi_goal + 0.5 * (m * _dot(v, v) + _dot(z1, z1))
-        Vd = -kv * _dot(v, v) - kz1 * _dot(z1, z1)
+        Vd = -kv * _dot(v, v) - kz1 * _dot(z1, z1) + extra
         last = g_d
     for k in range(3):
         out[k] = first[k]
@@ -308,7 +319,7 @@ def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a,
         out[9 + k] = last[k]
     out[3], out[4], out[5] = scalar, V, Vd
     out[12] = 0.0
-    out[13] = 0.0
+    out[13] = activity
     return out
 
 

@@ -21,13 +21,18 @@ V = Phi_g + m|p'|^2/2 + |z1|^2/2 (+ |z2|^2/2) has the same derivative (14).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from .envelope import envelope_reference
 from .errors import ControlLawError, NonFiniteCommandError, NonFiniteStateError
 from .kernels import law_kernel
 from .obstacles import ObstacleParams, ObstacleSet, _in_range, gyro_terms
+
+
+UP_MAX_FRAC = 0.9   # the envelope's floor never asks more than this share of the thrust limit
 
 
 @dataclass(frozen=True)
@@ -46,6 +51,12 @@ class LawParams:
     observer_bw: float        # companion force observer bandwidth, rad/s (0: no observer)
     f_hat_max: float          # bound on the force estimate, N
     obstacle: ObstacleParams
+    # the envelope on g_d (envelope.py; rate-level chain only): tilt_max_rad 0 turns it off
+    tilt_max_rad: float = 0.0
+    a_down_max: float = -1.0  # m/s^2: fastest downward acceleration asked (< 0: no floor)
+    h_stop_m: float = 0.5     # m above the ground: a descent is stopped before this
+    up_max_n: float = math.inf  # N: the floor's cap (a share of the thrust limit)
+    gravity: float = 0.0
 
     @classmethod
     def from_config(cls, vehicle, gains) -> "LawParams":
@@ -57,7 +68,12 @@ class LawParams:
                             delta=gains.delta, eps=gains.eps, k_d=gains.k_d, k_e=gains.k_e,
                             rd=gains.rd, sphere_ramp=gains.sphere_ramp,
                             kobs_surface=getattr(gains, "kobs_surface", 0.0))
-        return cls(mass=m, J=np.asarray(vehicle.inertia_kgm2, float),
+        env = {}
+        if g > 0 and getattr(gains, "envelope", True):
+            env = dict(tilt_max_rad=math.radians(vehicle.tilt_max_deg), a_down_max=gains.a_down_max_mps2,
+                       h_stop_m=gains.h_stop_m, gravity=g,
+                       up_max_n=UP_MAX_FRAC * vehicle.normalized_to_thrust_n(vehicle.thrust_max))
+        return cls(**env, mass=m, J=np.asarray(vehicle.inertia_kgm2, float),
                    e=np.asarray(vehicle.thrust_axis_frd, float),
                    f0_ned=np.array([0.0, 0.0, m * g]), c_drag=vehicle.linear_drag_nspm,
                    kp=gains.kp, goal_saturation_m=gains.goal_saturation_m, kv=gains.kv, kz1=gains.kz1, kz2=gains.kz2,
@@ -83,8 +99,9 @@ class RateCommand:
     V1: float
     Vdot1: float           # predicted with an ideal rate actuator: -kv |v|^2 - kz1 |z1|^2
     z1: np.ndarray
-    g_d: np.ndarray        # desired thrust vector, NED, N
+    g_d: np.ndarray        # desired thrust vector, NED, N (after the envelope)
     clearance: float
+    envelope: float = 0.0  # how much the envelope changed g_d (0: untouched; envelope.py)
 
 
 def _check_finite(**arrays) -> None:
@@ -188,7 +205,14 @@ def _kernel(full, args, P: LawParams, obs: ObstacleSet, ic, isp, ip):
                       P.kp, P.goal_saturation_m, P.kv, P.kz1, P.kz2, P.u_floor, obs.cyl_point, obs.cyl_axis,
                       obs.cyl_radius, ic, obs.sph_center, obs.sph_radius, isp, op.delta, op.kobs,
                       op.katt, op.kreg, op.lam, op.eps, op.k_d, op.k_e, op.rd, op.sphere_ramp,
-                      obs.kernel_prims(ip, op))
+                      obs.kernel_prims(ip, op), _env(P, obs))
+
+
+def _env(P: LawParams, obs: ObstacleSet) -> tuple:
+    """The envelope's parameters as law_kernel takes them (the ground is the obstacle set's)."""
+    gz = math.nan if obs.ground_z_ned is None else float(obs.ground_z_ned)
+    return (1.0 if P.tilt_max_rad > 0.0 else 0.0, P.gravity, P.tilt_max_rad, P.a_down_max, gz, P.h_stop_m,
+            P.up_max_n)
 
 
 def torque_command_reference(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned,
@@ -241,7 +265,7 @@ def rate_command(p_ned, v_ned, R_ned_frd, u, p_goal_ned, P: LawParams, obs: Obst
     if not np.all(np.isfinite(out)):
         raise NonFiniteCommandError(f"non-finite rate command {out[:4].tolist()}")
     return RateCommand(out[0:3], float(out[3]), float(out[4]), float(out[5]), out[6:9],
-                       out[9:12], clearance)
+                       out[9:12], clearance, float(out[13]))
 
 
 def rate_command_reference(p_ned, v_ned, R_ned_frd, u, p_goal_ned, P: LawParams,
@@ -255,16 +279,23 @@ def rate_command_reference(p_ned, v_ned, R_ned_frd, u, p_goal_ned, P: LawParams,
     acc = (g + P.f0_ned - P.c_drag * v_ned + f_hat) / m
     g_d, g_d_dot, _, phi_goal, clearance = _translational(
         p_ned, v_ned, acc, np.zeros(3), p_goal_ned, P, obs, f_hat)
+    activity, extra = 0.0, 0.0
+    if P.tilt_max_rad > 0.0:
+        env = _env(P, obs)
+        g_s, g_s_dot, activity = envelope_reference(g_d, g_d_dot, np.asarray(p_ned, float), v_ned, acc, m,
+                                                    *env[1:])
+        extra = float(v_ned @ (g_s - g_d))
+        g_d, g_d_dot = g_s, g_s_dot
     z1 = g - g_d
     a_d = g_d_dot - v_ned - P.kz1 * z1
     c1 = R.T @ a_d
     omega = np.cross(e, c1) / _guarded(u, P.u_floor)
     u_dot = float(e @ c1)
     V1 = phi_goal + 0.5 * (m * v_ned @ v_ned + z1 @ z1)
-    Vdot1 = -P.kv * v_ned @ v_ned - P.kz1 * z1 @ z1
+    Vdot1 = -P.kv * v_ned @ v_ned - P.kz1 * z1 @ z1 + extra
     if not (np.all(np.isfinite(omega)) and np.isfinite(u_dot) and np.isfinite(V1)):
         raise NonFiniteCommandError(f"non-finite rate command {omega.tolist()}, {u_dot}")
-    return RateCommand(omega, u_dot, float(V1), float(Vdot1), z1, g_d, clearance)
+    return RateCommand(omega, u_dot, float(V1), float(Vdot1), z1, g_d, clearance, activity)
 
 
 def warm_up(P: LawParams, obs: ObstacleSet) -> None:

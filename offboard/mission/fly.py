@@ -231,6 +231,8 @@ def run_fly(a, log) -> int:
             if summary:
                 summary["sim"] = simsum
                 summary["collisions"] = _collisions(simsum)
+                if summary.get("crash") is not None and isinstance(simsum, dict):
+                    summary["crash"]["simulator"] = {k: simsum.get(k) for k in ("collisions", "ground_strikes")}
     if rec is not None and a.plot and report is not None:
         from .plot import write_plots  # PNGs and replay.html (after the simulator's collision count)
         write_plots(rec, inp.obstacle_map, a.plot, summary)
@@ -291,6 +293,8 @@ def _summary(r, inp, a, lockstep: bool, wall_s: float, link) -> dict:
         "V1_start": fin(r.V1_start), "hold_confirmed": r.hold_confirmed,
         "thrust_sent": [fin(r.thrust_min_sent), fin(r.thrust_max_sent)],
         "max_rate_sent_radps": fin(r.max_rate_sent), "rate_saturated_ticks": r.rate_saturated_ticks,
+        "envelope_ticks": r.envelope_ticks, "max_tilt_deg": fin(r.max_tilt_deg),
+        "lowest_height_m": fin(r.lowest_height_m), "crash": r.crash,
         "events": [e.as_dict() if hasattr(e, "as_dict") else {"text": str(e[1])}   # offboard/link/events.py
                    for e in getattr(link, "events", [])][-50:],
         "link": link.robustness_stats() if hasattr(link, "robustness_stats") else None,

@@ -17,6 +17,7 @@ from mavlink_px4 import dialect as mv
 from mavlink_px4.spin import DEFAULT_SPIN_S
 
 from ..control import ControlLawError, InsideObstacleError
+from ..frames import tilt_deg
 from .clock import LockstepClock, LockstepStall, RealtimeClock
 from .controller import Controller
 from .outcome import Outcome
@@ -69,6 +70,7 @@ class MissionConfig:
     mode_timeout_s: float = 3.0              # heartbeats come at 1 Hz
     land_timeout_s: float = 60.0
     takeoff_alt_m: float = 2.0               # climb height when no start point is given
+    ground_touch_m: float = 0.1              # in flight, an estimate this near the ground is a ground contact
     route_update_s: float = 0.1              # the route follower's subgoal is re-chosen at most this often
 
 
@@ -86,6 +88,10 @@ class Report:
     thrust_min_sent: float = float("inf")
     thrust_max_sent: float = float("-inf")
     max_rate_sent: float = 0.0
+    envelope_ticks: int = 0              # ticks where the envelope changed the law's g_d (envelope.py)
+    max_tilt_deg: float = 0.0            # largest tilt of the attitude estimate, climb onwards
+    lowest_height_m: float | None = None  # lowest estimated height above the ground once the climb was done
+    crash: dict | None = None            # what the vehicle and the companion saw of a crash
     V1_start: float | None = None
     hold_confirmed: bool | None = None
     events: list = field(default_factory=list)
@@ -264,12 +270,22 @@ class Mission:
     def _check_aborts(self, s, now_wall: float) -> bool:
         if self.phase in (WAIT_POSITION, IDLE):
             return False
-        if self._offboard_confirmed and not self._hold_requested and (
-                s.mode != "OFFBOARD" or (self.phase in (CLIMB, FLY, AT_GOAL) and not s.armed)):
+        if self._offboard_confirmed and self.phase in (CLIMB, FLY, AT_GOAL, EXIT_HOLD) and not s.armed:
             self._offboard_confirmed = False
-            self._finish(Outcome.PILOT_OVERRIDE,
-                         f"mode {s.mode}{'' if s.armed else ', disarmed'}: stopped commanding")
+            self._crashed(s, f"disarmed in flight (mode {s.mode})", now_wall)
             return True
+        if self._offboard_confirmed and not self._hold_requested and s.mode != "OFFBOARD":
+            self._offboard_confirmed = False
+            self._finish(Outcome.PILOT_OVERRIDE, f"mode {s.mode}: stopped commanding")
+            return True
+        if self.phase in (FLY, AT_GOAL) and self._offboard_confirmed and not self._hold_requested:
+            h = self._height(s)
+            if h is not None and (h < self.cfg.ground_touch_m or s.landed_state == LANDED_ON_GROUND):
+                why = ("PX4's land detector says on the ground" if s.landed_state == LANDED_ON_GROUND
+                       else f"estimated height {h:.2f} m above the ground")
+                self.report.crash = {"companion": f"ground contact in flight: {why}"}
+                self._abort_with_hold(Outcome.CRASHED, f"ground contact in flight: {why}", neutral=False)
+                return True
         if not self.clock.lockstep and s.age_s(now_wall) > self.cfg.stale_s:
             self._stop_and_classify(f"telemetry {s.age_s(now_wall):.2f} s old")
             return True
@@ -277,6 +293,23 @@ class Mission:
                 self.clock.now() - self._t_first_offboard > self.cfg.t_max_s and not self.cfg.hold_at_goal:
             self._abort_with_hold(Outcome.TIMEOUT, f"goal not reached within {self.cfg.t_max_s:g} s")
         return False
+
+    def _crashed(self, s, why: str, now_wall: float) -> None:
+        """Disarmed while airborne: the vehicle's own last words (an EVENT or STATUSTEXT of the last
+        3 s), then finish as CRASHED."""
+        said = [e for e in getattr(self.link, "events", []) if now_wall - e.t_wall <= 3.0 and e.kind != "note"]
+        vehicle = said[-1].text if said else None
+        self.report.crash = {"companion": why, "vehicle": vehicle,
+                             "position_map": ([round(float(x), 3) for x in self.map.to_map_frame(s.p_ned)]
+                                              if s.has_position else None)}
+        self._finish(Outcome.CRASHED, why + (f": {vehicle}" if vehicle else ""))
+
+    def _height(self, s) -> float | None:
+        """Estimated height above the ground (the pad's estimate where the flight began on it)."""
+        g = self.ctl._ground
+        if g is None or not s.has_position:
+            return None
+        return float(g) - float(s.p_ned[2])
 
     # -- phases ------------------------------------------------------------------------------
     def _advance(self, s) -> None:
@@ -441,7 +474,7 @@ class Mission:
         what = self._what_to_send(s)
         if what == "none":
             return
-        clearance = None
+        clearance = tick = None
         V1 = Vdot1 = yaw = float("nan")
         f_hat = self.ctl.f_hat_ned
         if what == "law":
@@ -486,6 +519,13 @@ class Mission:
         r = self.report
         r.setpoints_sent += 1
         r.rate_saturated_ticks += int(sp.rate_saturated)
+        if self.phase in (CLIMB, FLY, AT_GOAL) and s.has_attitude:
+            r.max_tilt_deg = max(r.max_tilt_deg, tilt_deg(s.q_wxyz))
+            if what == "law" and tick is not None and tick.cmd.envelope > 1e-3:
+                r.envelope_ticks += 1
+            h = self._height(s) if self.phase != CLIMB else None
+            if h is not None and (r.lowest_height_m is None or h < r.lowest_height_m):
+                r.lowest_height_m = h
         r.thrust_min_sent, r.thrust_max_sent = min(r.thrust_min_sent, sp.thrust), max(r.thrust_max_sent, sp.thrust)
         wx, wy, wz = sp.omega_frd.tolist()
         r.max_rate_sent = max(r.max_rate_sent, abs(wx), abs(wy), abs(wz))

@@ -55,7 +55,7 @@ def test_collision_is_reported_and_ends_the_flight(start_sim, client_factory, tm
     hit = t["collision"] >= 0
     assert hit.sum() == 1 and t["clearance_m"][hit][0] < 0
     assert t["armed"][-1] == 0 and abs(t["z_ned"][-1] - t["z_ned"][hit][0]) < 1e-9
-    assert any("Collision with sphere obstacles[0]" in x for x in ls.texts), ls.texts
+    assert any("Crash: collision with sphere obstacles[0]" in x for x in ls.texts), ls.texts
 
 
 def test_nanosat_free_floating_rates_and_thruster(start_sim, client_factory, tmp_path):
