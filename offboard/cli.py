@@ -102,6 +102,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--sim-arg", action="append", default=[], metavar="FLAG",
                    help="bundled simulator: one more flag, e.g. --sim-arg=--no-odometry")
     f.add_argument("--verbose", action="store_true", help="one JSON line per mission event on stderr")
+    f.add_argument("--estimator", choices=("off", "px4_sih"),
+                   help="bundled simulator: its telemetry is the truth (off: the margin is the radius alone) or "
+                        "carries EKF2-like errors (px4_sih); default: the vehicle file's sim.estimator")
     f.add_argument("--no-route", action="store_true",
                    help="fly the bare law straight at the goal (no global route; docs/ROUTE.md)")
 

@@ -478,6 +478,7 @@ class Simulator:
     def summary(self) -> dict:
         s = self.stats
         return {"event": "exit", "sim_time_s": round(self.t_sim, 6), "collisions": self.collisions,
+                "final_p_ned": [round(float(x), 4) for x in self.vehicle.state.p_ned],
                 "ground_strikes": self.ground_strikes,
                 "setpoints_received": s.received, "setpoints_accepted": s.accepted,
                 "setpoints_rejected": s.rejected, "rejected_nonfinite": s.rejected_nonfinite,

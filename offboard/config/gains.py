@@ -42,6 +42,10 @@ GAINS = Table("gains", "A gains file: the control law's gains (configs/gains/*.y
           "and the descent floor below (docs/ENVELOPE.md)", default=True),
     _g("a_down_max_mps2", "m/s^2", "companion: fastest downward acceleration the law may ask", 4.9),
     _g("h_stop_m", "m", "companion: a descent is braked to stop this high above the ground", 0.5),
+    _g("route_v_max_mps", "m/s", "companion: fastest speed the route follower lets the law settle at", 2.0,
+       gt=True),
+    _g("route_speed_per_m", "1/s", "companion: route speed limit v_min + this x the route's clearance ahead", 2.0),
+    _g("route_v_min_mps", "m/s", "companion: route speed limit at zero clearance", 0.3),
 ))
 
 Gains = GAINS.dataclass("Gains", __name__)

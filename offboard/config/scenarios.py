@@ -31,7 +31,7 @@ SCENARIO = Table("scenario", "A scenario file: a map, a start and a goal, and ho
     Param("map", "path", "", "map file, relative to the scenario file"),
     Param("start", "float[3]", "m", "start point, map frame"),
     Param("goal", "float[3]", "m", "goal, map frame"),
-    Param("tolerance", "table", "", "goal tolerances", default={"position_m": 0.1, "velocity_mps": 0.05},
+    Param("tolerance", "table", "", "goal tolerances (reproduce; fly too when the file states them)", default={"position_m": 0.1, "velocity_mps": 0.05},
           table=TOLERANCE),
     Param("reproduce", "table", "", "in-process run (a scenario needs reproduce or fly)", default=None, table=RUN),
     Param("fly", "table", "", "companion run through MAVLink", default=None, table=RUN),
@@ -62,6 +62,7 @@ class Scenario:
     velocity_tol_mps: float
     reproduce: RunSpec | None
     fly: RunSpec | None
+    tolerance_given: bool = False   # the file states `tolerance` (fly honours it then; reproduce always)
 
 
 def _run_spec(r: dict | None, path: str) -> RunSpec | None:
@@ -83,7 +84,8 @@ def load_scenario(path: str | Path) -> Scenario:
     tol = s["tolerance"]
     sc = Scenario(path=path, name=s["name"], map=m, map_path=map_path, start_map=s["start"], goal_map=s["goal"],
                   position_tol_m=tol["position_m"], velocity_tol_mps=tol["velocity_mps"],
-                  reproduce=_run_spec(s["reproduce"], path), fly=_run_spec(s["fly"], path))
+                  reproduce=_run_spec(s["reproduce"], path), fly=_run_spec(s["fly"], path),
+                  tolerance_given=f.has("tolerance"))
     if sc.reproduce is None and sc.fly is None:
         raise ConfigError(path, "reproduce", "a scenario needs a `reproduce` or a `fly` section")
     return sc

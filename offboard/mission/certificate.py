@@ -5,20 +5,28 @@ collision under assumptions that a real flight can break. Each check counts the 
 assumption failed and the time spent so (docs/BATCH.md, "The runtime certificate", says what
 each means for the guarantee):
 
-  v_rise    V on the estimate rose by more than tol_abs + tol_rel V(0) from one tick to the next
-            (the proof has dV/dt <= 0 along the exact flow; a rise means the model, the step,
-            the actuators or a disturbance broke it);
+  v_rise    V on the estimate rose above its smallest value since the goal last changed by more
+            than tol_abs + tol_rel V_ref (V_ref: V when the goal last changed; `goal_changed`
+            starts a new window: the route follower moves the goal, and V is about a fixed goal).
+            The proof has dV/dt <= 0 along the exact flow; a rise means the model, the step,
+            the actuators or a disturbance broke it;
   rate_sat  a body-rate command beyond rate_max (the law assumes unbounded inputs);
   thrust_sat  thrust outside [thrust_min, thrust_max] (same);
-  head_on   the velocity (projected across a cylinder's axis) points at an obstacle centre within
-            `headon_deg`, with the obstacle inside the detection range and speed above
-            `headon_min_speed`: the steering axis v x d vanishes (IMPLEMENTER_NOTES: degenerate);
-  kobs      kobs < pi e^katt sqrt(2 m V): the appendix's sufficient condition for avoidance does
-            not hold on the sublevel set {V' <= V} the flight is in (V non-increasing, so once it
-            holds it holds from then on while V keeps decreasing);
-  margin    clearance (centre to surface, on the estimate) below the margin (vehicle radius).
+  head_on   the steering's degenerate case, inside the detection range rd and above
+            `headon_min_speed`: for a cylinder or a sphere the velocity (projected across a
+            cylinder's axis) points at its centre within `headon_deg` (v x d vanishes:
+            IMPLEMENTER_NOTES); for a plane, box, capsule or ellipsoid the velocity points at its
+            nearest surface point within `headon_deg` AND that direction is within `headon_deg`
+            of the escape bias (the only case the bias does not resolve: docs/OBSTACLES.md §3);
+  kobs      information, never in `clean`: kobs < pi e^katt sqrt(2 m V), the appendix's
+            sufficient condition for avoidance, does not hold on the sublevel set the flight is
+            in. It is very conservative (hundreds of N m for a forest, where kobs 1.5-2 avoids
+            every tree), so it fires on most flights and says little;
+  margin    clearance (centre to the nearest true surface of any primitive, on the estimate;
+            the ground excluded) below the margin.
 
-Use: `c = Certificate(...); c.update(t, V, p_ned, v_ned, ...)` every tick; `c.summary()`.
+Use: `c = Certificate(...); c.update(t, V, p_ned, v_ned, ...)` every tick (t in mission seconds),
+`c.goal_changed()` when the law's goal moves; `c.summary()`.
 Pure computation: no I/O, no clock.
 """
 from __future__ import annotations
@@ -29,6 +37,7 @@ import numpy as np
 from numba import njit
 
 from .. import geometry as geo
+from ..control.primitives import ESCAPE_BIAS_NED
 
 CHECKS = ("v_rise", "rate_sat", "thrust_sat", "head_on", "kobs", "margin")
 # assumptions whose failure voids the guarantee for that flight (kobs is a conservative
@@ -56,15 +65,19 @@ class Certificate:
         self.cos_headon = math.cos(math.radians(headon_deg))
         self.headon_min_speed = float(headon_min_speed)
         self._geo = None
-        # cylinders and spheres only: other primitives (format-2 maps) and the ground are not
-        # in the head-on and clearance checks; `cert_geometry_partial` says so in the summary
-        self.partial_geometry = obstacles is not None and len(getattr(obstacles, "prims", ()) or ()) > 0
         if obstacles is not None:
             self._geo = tuple(np.ascontiguousarray(getattr(obstacles, k), dtype=float) for k in
                               ("cyl_point", "cyl_axis", "cyl_radius", "sph_center", "sph_radius"))
+            n_pr = len(getattr(obstacles, "pr_kind", ()))
+            counts = np.asarray(getattr(obstacles, "pr_counts", np.ones(n_pr, bool)), bool)
+            self._prims = (np.ascontiguousarray(getattr(obstacles, "pr_kind", np.zeros(0, np.int64)), np.int64),
+                           *(np.ascontiguousarray(getattr(obstacles, k, np.zeros((0,) + sh)), dtype=float)
+                             for k, sh in (("pr_center", (3,)), ("pr_axes", (3, 3)), ("pr_half", (3,)),
+                                           ("pr_radius", ()))),
+                           np.ascontiguousarray(counts, np.bool_), np.ascontiguousarray(ESCAPE_BIAS_NED, float))
             # compiled (or loaded from numba's cache) now, not at the first tick of the climb: a
             # first compile takes seconds, which a lockstep simulator would see as a stall
-            _geometry(np.zeros(3), np.zeros(3), *self._geo, self.rd, self.headon_min_speed)
+            self._evaluate(np.zeros(3), np.zeros(3))
         # the V at which the appendix bound holds: kobs >= pi e^katt sqrt(2 m V)
         self._V_kobs = (self.kobs / (math.pi * math.exp(self.katt))) ** 2 / (2.0 * self.mass)
         self.ticks = {k: 0 for k in CHECKS}
@@ -74,8 +87,11 @@ class Certificate:
         self.n = 0
         self.t0 = self.t_prev = None
         self.V0 = self.V_prev = self.V_min = None
+        self.V_ref = self.V_win_min = None       # this goal's window: V at its start, its smallest V
+        self.goal_changes = 0
         self.V_max = -math.inf
         self.max_rise = 0.0
+        self.max_rise_rel = 0.0
         self.min_clearance = math.inf
         self.clearance = math.inf      # the last tick's clearance
 
@@ -85,6 +101,14 @@ class Certificate:
         if self.first_s[name] is None:
             self.first_s[name] = t
         self.last_s[name] = t
+
+    def goal_changed(self) -> None:
+        """The law's goal moved: V is about a new point, so its next value starts a new window."""
+        self.V_ref = self.V_win_min = None
+        self.goal_changes += 1
+
+    def _evaluate(self, p, v):
+        return _geometry(p, v, *self._geo, self.rd, self.headon_min_speed, *self._prims, self.cos_headon)
 
     def update(self, t: float, V: float, p_ned, v_ned, omega_frd=None, thrust_n: float | None = None,
                clearance: float | None = None, rate_saturated: bool | None = None,
@@ -102,9 +126,14 @@ class Certificate:
         if math.isfinite(V):
             if self.V0 is None:
                 self.V0 = self.V_prev = self.V_min = V
-            if V - self.V_prev > self.tol_abs + self.tol_rel * abs(self.V0):
+            if self.V_ref is None:
+                self.V_ref = self.V_win_min = V
+            rise = V - self.V_win_min
+            if rise > self.tol_abs + self.tol_rel * abs(self.V_ref):
                 self._flag("v_rise", t, dt)
-            self.max_rise = max(self.max_rise, V - self.V_min)
+            self.max_rise = max(self.max_rise, rise)
+            self.max_rise_rel = max(self.max_rise_rel, rise / abs(self.V_ref) if self.V_ref else 0.0)
+            self.V_win_min = min(self.V_win_min, V)
             self.V_min, self.V_prev = min(self.V_min, V), V
             self.V_max = max(self.V_max, V)
             if V > self._V_kobs:
@@ -120,8 +149,7 @@ class Certificate:
         if thrust_saturated:
             self._flag("thrust_sat", t, dt)
         if self._geo is not None:
-            c, cos_max = _geometry(np.asarray(p_ned, float), np.asarray(v_ned, float), *self._geo,
-                                   self.rd, self.headon_min_speed)
+            c, cos_max = self._evaluate(np.asarray(p_ned, float), np.asarray(v_ned, float))
             if clearance is None:
                 clearance = c
             if cos_max > self.cos_headon:
@@ -145,21 +173,40 @@ class Certificate:
         out["cert_clean"] = all(self.ticks[k] == 0 for k in HARD_CHECKS)
         out["cert_V0"] = self.V0
         out["cert_max_V_rise"] = self.max_rise
-        out["cert_max_V_rise_rel"] = (self.max_rise / self.V0) if self.V0 else 0.0
+        out["cert_max_V_rise_rel"] = self.max_rise_rel
+        out["cert_goal_changes"] = self.goal_changes
+        out["cert_v_rise_tol"] = {"abs": self.tol_abs, "rel": self.tol_rel}
         Vmax = self.V_max if self.V_max > -math.inf else 0.0
         out["cert_kobs"] = self.kobs
         out["cert_kobs_bound"] = kobs_bound(self.mass, self.katt, Vmax)
         out["cert_kobs_V_threshold"] = self._V_kobs
         out["cert_min_clearance_m"] = None if self.min_clearance == math.inf else self.min_clearance
-        out["cert_geometry_partial"] = bool(self.partial_geometry)
         return out
 
 
 @njit(cache=True, fastmath=False, nogil=True)
-def _geometry(p, v, cyl_p, cyl_a, cyl_r, sph_c, sph_r, rd, v_min):
-    """(min centre-to-surface clearance, max cos(velocity, direction to centre) over obstacles
-    within rd of their surface with the relevant speed above v_min; -1 if none). Clearances are
-    offboard.geometry's."""
+def _prim_dir(p, kind, c, A, h, r):
+    """Unit direction from p toward the primitive's nearest surface point: minus the gradient of
+    its exact distance (central differences, 1e-5 m), so every kind is handled alike."""
+    g = np.empty(3)
+    q = p.copy()
+    for k in range(3):
+        q[k] = p[k] + 1e-5
+        f1 = geo.prim_distance(q, kind, c, A, h, r)
+        q[k] = p[k] - 1e-5
+        f0 = geo.prim_distance(q, kind, c, A, h, r)
+        q[k] = p[k]
+        g[k] = -(f1 - f0) / 2e-5
+    n = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2])
+    return g / n if n > 0.0 else g
+
+
+@njit(cache=True, fastmath=False, nogil=True)
+def _geometry(p, v, cyl_p, cyl_a, cyl_r, sph_c, sph_r, rd, v_min, pr_kind, pr_c, pr_A, pr_h, pr_r, pr_counts,
+              bias, cos_headon):
+    """(min centre-to-surface clearance over every obstacle but the ground, max cos(velocity,
+    direction to centre) over the degenerate-steering cases within rd of their surface with the
+    relevant speed above v_min; -1 if none). Clearances are offboard.geometry's."""
     best, cos_max = math.inf, -1.0
     for k in range(cyl_r.shape[0]):
         c = geo.cylinder_distance(p, cyl_p[k], cyl_a[k], cyl_r[k])
@@ -184,4 +231,14 @@ def _geometry(p, v, cyl_p, cyl_a, cyl_r, sph_c, sph_r, rd, v_min):
             rho = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
             if rho > 0.0:
                 cos_max = max(cos_max, (v[0] * d0 + v[1] * d1 + v[2] * d2) / (sp * rho))
+    for k in range(pr_kind.shape[0]):
+        c = geo.prim_distance(p, pr_kind[k], pr_c[k], pr_A[k], pr_h[k], pr_r[k])
+        if pr_counts[k]:
+            best = min(best, c)
+        if c < rd and sp > v_min:
+            d = _prim_dir(p, pr_kind[k], pr_c[k], pr_A[k], pr_h[k], pr_r[k])
+            cos_v = (v[0] * d[0] + v[1] * d[1] + v[2] * d[2]) / sp
+            cos_b = abs(bias[0] * d[0] + bias[1] * d[1] + bias[2] * d[2])
+            if cos_b > cos_headon:               # the bias has no tangential part here
+                cos_max = max(cos_max, cos_v)
     return best, cos_max

@@ -43,6 +43,7 @@ class FlyInputs:
     goal_map: np.ndarray
     t_max_s: float
     scene: str = ""          # the scenario's name, else the map file's stem (titles of figures)
+    tolerance: tuple | None = None   # (position m, velocity m/s) a scenario file states, else None
 
 
 def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
@@ -77,8 +78,9 @@ def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
                 raise ConfigError("command line", name, f"{list(p)} is not a finite point")
             check_point_free(m, p, map_path, name, margin=margin_for_points(a, vehicle))
     t_max = a.t_max if getattr(a, "t_max", None) else (sc.fly.t_max_s if sc and sc.fly else 90.0)
+    tol = (sc.position_tol_m, sc.velocity_tol_mps) if sc is not None and sc.tolerance_given else None
     return FlyInputs(map_path, m, vpath, vehicle, gpath, gains, start, goal, t_max,
-                     sc.name if sc else Path(map_path).stem)
+                     sc.name if sc else Path(map_path).stem, tol)
 
 
 def signing_options(a) -> SigningOptions:
@@ -138,12 +140,19 @@ def run_fly(a, log) -> int:
     frame = inp.obstacle_map.frame
     goal_ned = inp.obstacle_map.from_map_frame(inp.goal_map)
     start_ned = inp.obstacle_map.from_map_frame(inp.start_map) if inp.start_map is not None else None
-    _note_reduced_margins(inp, safety_margin(a, inp.vehicle), (start_ned, goal_ned))
+    margin, how = margin_parts(a, inp.vehicle)
+    if not a.quiet:
+        print(f"offboard fly: safety margin {margin:.2f} m ({how})", file=sys.stderr)
+    _note_reduced_margins(inp, margin, (start_ned, goal_ned))
     route, plan_s = None, None
     if not getattr(a, "no_route", False) and start_ned is not None:
         from .routing import NoRouteError, plan_for
         try:
-            route, plan_s = plan_for(inp.obstacle_map, safety_margin(a, inp.vehicle), start_ned, goal_ned)
+            hint = ("--clearance-margin M changes it" + (
+                f", or --estimator off (the margin is then the radius, {inp.vehicle.radius_m:g} m)"
+                if a.connect is None and bundled_estimator(a, inp.vehicle) != "off" else ""))
+            route, plan_s = plan_for(inp.obstacle_map, safety_margin(a, inp.vehicle), start_ned, goal_ned,
+                                     hint=hint)
         except NoRouteError as exc:
             print(f"offboard fly: error: no route: {exc}", file=sys.stderr)
             if a.summary:
@@ -177,6 +186,7 @@ def run_fly(a, log) -> int:
                              start_map=inp.start_map, lockstep=lockstep, airborne=a.airborne,
                              truth_log=a.sim_truth_log, params=a.sim_param or [],
                              extra_args=signing.sim_args() + (["--voxel", str(a.voxel)] if getattr(a, "voxel", None) else [])
+                             + (["--estimator", a.estimator] if getattr(a, "estimator", None) else [])
                              + ["--lockstep-spin-us", f"{a.lockstep_spin_us:g}"]
                              + list(getattr(a, "sim_arg", None) or []))
             link = open_link(url, a.backend, **link_kw)
@@ -191,14 +201,16 @@ def run_fly(a, log) -> int:
                             t_max_s=inp.t_max_s, land=a.land, loiter_s=a.loiter_s,
                             lockstep_tolerance_ms=_lockstep_tolerance_ms(a, sim),
                             lockstep_resend_s=a.lockstep_resend_ms / 1000.0,
-                            lockstep_spin_s=a.lockstep_spin_us * 1e-6, **criteria(a))
+                            lockstep_spin_s=a.lockstep_spin_us * 1e-6, **criteria(a, inp.tolerance))
         rec = Recorder(frame) if (a.log or a.plot) else None
         mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
         mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle))
         if route is not None:
             from ..route import RouteFollower
             g = inp.gains
-            mission.follower = RouteFollower(route, ctl.obstacles, kp=g.kp, L=g.goal_saturation_m, kv=g.kv)
+            mission.follower = RouteFollower(route, ctl.obstacles, kp=g.kp, L=g.goal_saturation_m, kv=g.kv,
+                                             v_max=g.route_v_max_mps, c_v=g.route_speed_per_m,
+                                             v_min=g.route_v_min_mps)
         _install_signals(mission)
         n0 = [0, time.monotonic()]
         on_tick = (lambda ms: _status_line(ms, t0, n0)) if sys.stderr.isatty() and not a.quiet else None
@@ -231,6 +243,9 @@ def run_fly(a, log) -> int:
             if summary:
                 summary["sim"] = simsum
                 summary["collisions"] = _collisions(simsum)
+                if isinstance(simsum, dict) and simsum.get("final_p_ned") is not None and summary.get("goal_map"):
+                    summary["final_error_truth_m"] = round(float(np.linalg.norm(
+                        np.asarray(simsum["final_p_ned"], float) - goal_ned)), 4)
                 if summary.get("crash") is not None and isinstance(simsum, dict):
                     summary["crash"]["simulator"] = {k: simsum.get(k) for k in ("collisions", "ground_strikes")}
     if rec is not None and a.plot and report is not None:
@@ -245,25 +260,67 @@ def run_fly(a, log) -> int:
     return exit_code(Outcome(summary["outcome"]))
 
 
+def bundled_estimator(a, vehicle) -> str:
+    """What the bundled simulator's telemetry is: its --estimator (fly's, or one passed with
+    --sim-arg), else the vehicle file's sim.estimator (off: the true state)."""
+    extra = list(getattr(a, "sim_arg", None) or [])
+    for i, x in enumerate(extra):
+        if x.startswith("--estimator="):
+            return x.split("=", 1)[1]
+        if x == "--estimator" and i + 1 < len(extra):
+            return extra[i + 1]
+    if getattr(a, "estimator", None):
+        return a.estimator
+    return str((getattr(vehicle, "sim", None) or {}).get("estimator", "off"))
+
+
+def margin_parts(a, vehicle) -> tuple[float, str]:
+    """(margin m, how it was made): --clearance-margin, else the vehicle's radius plus the bound on
+    its position estimate's error, which the bundled simulator with its estimator off does not have
+    (its telemetry is the true state)."""
+    if getattr(a, "clearance_margin", None) is not None:
+        return float(a.clearance_margin), "--clearance-margin"
+    r, e = float(vehicle.radius_m), float(vehicle.position_error_m)
+    if getattr(a, "connect", None) is None and bundled_estimator(a, vehicle) == "off":
+        return r, f"radius {r:g} m; the bundled simulator's telemetry is the truth (--estimator off)"
+    if e <= 0:
+        return r, f"radius {r:g} m; the vehicle file gives no position-error bound"
+    return r + e, f"radius {r:g} m + position-estimate error bound {e:g} m"
+
+
 def safety_margin(a, vehicle) -> float:
-    """Obstacles grow by this: --clearance-margin, else the vehicle's radius + position-error bound."""
-    return float(a.clearance_margin) if a.clearance_margin is not None else vehicle.safety_margin_m
+    """Obstacles grow by this (margin_parts)."""
+    return margin_parts(a, vehicle)[0]
 
 
-def criteria(a) -> dict:
-    """The goal and climb criteria given on the command line (MissionConfig keeps the defaults)."""
+def criteria(a, tolerance=None) -> dict:
+    """The goal and climb criteria: the command line's, else a scenario's stated tolerance
+    (position, velocity), else MissionConfig's defaults."""
     names = {"pos_tol": "pos_tol_m", "vel_tol": "vel_tol_mps", "dwell": "dwell_s",
              "climb_timeout": "climb_timeout_s"}
-    return {key: float(getattr(a, flag)) for flag, key in names.items() if getattr(a, flag, None) is not None}
+    out = {}
+    if tolerance is not None:
+        out["pos_tol_m"], out["vel_tol_mps"] = float(tolerance[0]), float(tolerance[1])
+    out.update({key: float(getattr(a, flag)) for flag, key in names.items() if getattr(a, flag, None) is not None})
+    return out
+
+
+# The certificate's V-rise tolerance for a flight through a rate loop: V1's derivative assumes an
+# ideal rate actuator, and PX4's lag moves V1 up by at most 0.03 (0.15 % of V) between goal updates
+# on ideal telemetry, EKF2-like estimate errors by up to 0.07 (0.6 %), on the good flights of the
+# bundled simulator (7 scenes); a flight that loses the envelope sees V grow tenfold
+# (docs/ENVELOPE.md, "The certificate").
+RATE_LOOP_V_TOL = {"tol_abs": 0.1, "tol_rel": 0.02}
 
 
 def _certificate(inp, margin_m: float):
     """The runtime certificate (mission/certificate.py, docs/BATCH.md) on the true obstacles."""
     from ..control import ObstacleSet
     from .certificate import Certificate
+    tol = RATE_LOOP_V_TOL
     return Certificate(mass=inp.vehicle.mass_kg, kobs=inp.gains.kobs, katt=inp.gains.katt, rd=inp.gains.rd,
                        rate_max_radps=inp.vehicle.rate_max_radps, margin_m=margin_m,
-                       obstacles=ObstacleSet.from_map(inp.obstacle_map))
+                       obstacles=ObstacleSet.from_map(inp.obstacle_map), **tol)
 
 
 def _lockstep_tolerance_ms(a, sim) -> float:
@@ -295,6 +352,7 @@ def _summary(r, inp, a, lockstep: bool, wall_s: float, link) -> dict:
         "max_rate_sent_radps": fin(r.max_rate_sent), "rate_saturated_ticks": r.rate_saturated_ticks,
         "envelope_ticks": r.envelope_ticks, "max_tilt_deg": fin(r.max_tilt_deg),
         "lowest_height_m": fin(r.lowest_height_m), "crash": r.crash,
+        "safety_margin_m": round(margin_parts(a, inp.vehicle)[0], 4), "safety_margin_from": margin_parts(a, inp.vehicle)[1],
         "events": [e.as_dict() if hasattr(e, "as_dict") else {"text": str(e[1])}   # offboard/link/events.py
                    for e in getattr(link, "events", [])][-50:],
         "link": link.robustness_stats() if hasattr(link, "robustness_stats") else None,

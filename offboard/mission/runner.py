@@ -124,12 +124,20 @@ class Mission:
         self._interrupt: str | None = None
         self._held_since: float | None = None   # dwell timer of the climb / goal criteria
         self.follower = None           # optional route.RouteFollower: the law's goal is its subgoal
+        self._t0 = None                # clock time of the first tick: mission time starts there
+        self._cert_target = None       # the goal the certificate's V window is about
         self._t_route = -1e9
 
     # -- helpers -----------------------------------------------------------------------------
     def _enter(self, phase: str) -> None:
-        self.log("phase", phase=phase, frm=self.phase, t_mission=round(self.clock.now(), 3))
+        self.log("phase", phase=phase, frm=self.phase, t_mission=round(self.mission_t(), 3))
         self.phase, self._phase_t, self._phase_wall = phase, self.clock.now(), time.monotonic()
+
+    def mission_t(self) -> float:
+        """Seconds since the mission's first tick, on the mission clock (the vehicle's in lockstep)."""
+        if self._t0 is None:
+            return 0.0
+        return self.clock.now() - self._t0
 
     def _in_phase_s(self) -> float:
         return self.clock.now() - self._phase_t
@@ -157,7 +165,7 @@ class Mission:
         self.link.stop_streaming()
         if hasattr(self.clock, "forget"):
             self.clock.forget()
-        self.log("outcome", outcome=outcome.value, reason=reason, t_mission=round(self.clock.now(), 3))
+        self.log("outcome", outcome=outcome.value, reason=reason, t_mission=round(self.mission_t(), 3))
         self.phase = DONE
 
     def _abort_with_hold(self, outcome: Outcome, reason: str, neutral: bool = True) -> None:
@@ -240,6 +248,8 @@ class Mission:
         except LockstepStall as exc:
             self._stop_and_classify(str(exc))
             return
+        if self._t0 is None:
+            self._t0 = self.clock.now()
         self.link.send_heartbeat_if_due()
         if self._interrupt is not None:
             self._handle_interrupt()
@@ -513,6 +523,8 @@ class Mission:
                                       f"{self.margin:.2f} m")
             if self.phase == FLY or self.phase == AT_GOAL:
                 self.report.final_error_m = _dist(s.p_ned, self.goal_ned)
+        elif self.phase == EXIT_HOLD and self.report.reached and s.has_position:
+            self.report.final_error_m = _dist(s.p_ned, self.goal_ned)   # through the hand-over to Hold
         if self.done:
             return
         self.clock.send(sp)
@@ -531,9 +543,12 @@ class Mission:
         r.max_rate_sent = max(r.max_rate_sent, abs(wx), abs(wy), abs(wz))
         if self.certificate is not None and what == "law" and self.phase in (CLIMB, FLY, AT_GOAL):
             mp = self.ctl.mapper
-            self.certificate.update(self.clock.now(), V1, s.p_ned, s.v_ned, sp.omega_frd, self.ctl.u_n,
+            if self._cert_target is None or not np.array_equal(self._cert_target, self.target_ned):
+                self._cert_target = np.array(self.target_ned, float)
+                self.certificate.goal_changed()
+            self.certificate.update(self.mission_t(), V1, s.p_ned, s.v_ned, sp.omega_frd, self.ctl.u_n,
                                     clearance=clearance, rate_saturated=sp.rate_saturated,
                                     thrust_saturated=not (mp.thrust_min + 1e-9 < sp.thrust < mp.thrust_max - 1e-9))
         if self.recorder is not None and s.has_position:
-            self.recorder.add(self.clock.now(), s.p_ned, s.v_ned, self.ctl.u_n, V1, Vdot1, clearance,
+            self.recorder.add(self.mission_t(), s.p_ned, s.v_ned, self.ctl.u_n, V1, Vdot1, clearance,
                               sp, True, self.phase, s.mode, yaw, f_hat, s.q_wxyz)

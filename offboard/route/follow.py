@@ -8,7 +8,9 @@ At each update, for the vehicle at p:
   v_lim     min(v_max, v_min + c_v s_gov): the speed the law may reach there;
   D         the distance ahead at which the law's pull (pseudo-Huber, kp, L) balances its damping
             kv at v_lim: pull(D) = kv v_lim, capped at d_max;
-  sigma_g   max(previous sigma_g, the farthest sample within sigma_p + D in line of sight of p).
+  sigma_g   max(previous sigma_g, the farthest sample within sigma_p + max(D, look_m) in line of
+            sight of p): the route point aimed at;
+  goal      D from p toward that point (the route's end itself once it is in sight within D).
 The goal is fixed between updates, so the law's V1 (or V2) about it is non-increasing between
 them; sigma_g only grows and the route is finite, so from the last update on the goal is the
 route's end and the law's own convergence applies. Pure: no clock, no I/O.
@@ -58,10 +60,11 @@ class RouteFollower:
         self.i_g = 0                   # subgoal sample (monotone)
         self.switches = 0              # updates that moved the subgoal
         self.v_lim = self.v_max
+        self.goal = self.pts[0].copy()   # the law's goal (set by update)
 
     @property
     def subgoal_ned(self) -> np.ndarray:
-        return self.pts[self.i_g]
+        return self.goal
 
     @property
     def done(self) -> bool:
@@ -74,7 +77,10 @@ class RouteFollower:
         return segment_law_clearance(self.obs, p_ned, q_ned, self.step) >= self.los_clear_m
 
     def update(self, p_ned) -> np.ndarray:
-        """The subgoal for the vehicle at p (NED)."""
+        """The subgoal for the vehicle at p (NED): toward the farthest route point in sight, at the
+        distance D that makes the law settle at v_lim (beyond that point when it is nearer than D,
+        so that a bend in the route does not slow the vehicle: the next update, 1/10 s later,
+        aims past the bend); the route's end itself once it is in sight within D."""
         p = np.asarray(p_ned, float)
         n = len(self.pts)
         w = min(n, self.i_p + 1 + int(self.look_m / max(1e-9, self.sigma[-1] / max(1, n - 1))) + 40)
@@ -84,11 +90,17 @@ class RouteFollower:
         s_gov = min(float(self.clear[self.i_p:][ahead[self.i_p:]].min()), law_clearance(self.obs, p, 5.0))
         self.v_lim = min(self.v_max, self.v_min + self.c_v * max(0.0, s_gov))
         D = pull_distance(self.v_lim, self.kp, self.L, self.kv, self.d_max)
-        j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + D, side="right")) - 1
+        j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + max(D, self.look_m), side="right")) - 1
         j = max(self.i_g, min(n - 1, j))
         while j > self.i_g and not self.visible(p, self.pts[j]):
             j -= max(1, (j - self.i_g) // 4)
         if j != self.i_g:
             self.i_g = j
             self.switches += 1
-        return self.pts[self.i_g]
+        q = self.pts[self.i_g]
+        dist = float(np.linalg.norm(q - p))
+        if self.i_g == n - 1 and dist <= D:
+            self.goal = q.copy()
+        elif dist > 1e-6:
+            self.goal = p + (q - p) * (D / dist)
+        return self.goal

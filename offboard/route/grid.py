@@ -118,9 +118,11 @@ def _set(occ, i, j, k, c, margin, comfort):
 
 @njit(**_OPT)
 def _range(lo_item, hi_item, lo, h, n):
-    a = int(math.ceil((lo_item - lo) / h))
-    b = int(math.floor((hi_item - lo) / h))
-    return max(a, 0), min(b, n - 1)
+    """Index range of the voxel centres in [lo_item, hi_item] along one axis (clamped to the grid
+    in floating point first: an unbounded item must not overflow the integer conversion)."""
+    a = min(max((lo_item - lo) / h, -1.0), float(n))      # numba's math.ceil/floor return int64
+    b = min(max((hi_item - lo) / h, -1.0), float(n))
+    return max(int(math.ceil(a)), 0), min(int(math.floor(b)), n - 1)
 
 
 @njit(**_OPT)

@@ -97,19 +97,23 @@ def _free_voxel_near(grid: VoxelGrid, p, max_r: int = 3):
 
 
 def _shortcut(grid: VoxelGrid, obs, pts: np.ndarray, P: RouteParams) -> np.ndarray:
-    """String pulling: from each kept point, the farthest later point in line of sight (grid, no
-    NEAR voxels crossed where the points themselves are clear of them; then the law's exact
-    surfaces)."""
+    """String pulling: from each kept point, the farthest later point in line of sight (the grid,
+    no NEAR voxels crossed unless an end is in one; then the law's exact surfaces), never closer to
+    a grown surface than the grid path it replaces came, up to comfort_m: the clearance the
+    search preferred is kept."""
+    reach = P.comfort_m + 1.0
+    c_pts = np.array([law_clearance(obs, q, reach) for q in pts])
     out = [pts[0]]
     i, n = 0, len(pts)
     while i < n - 1:
         j_best = i + 1
-        lo, hi = i + 1, n - 1
         # farthest visible: scan down from the end (cheap grid test first)
-        for j in range(hi, lo, -1):
+        for j in range(n - 1, i + 1, -1):
             allow_near = grid.occ[grid.index(pts[j])] == NEAR or grid.occ[grid.index(pts[i])] == NEAR
-            if segment_clear(grid.occ, grid.origin_ned, grid.h, pts[i], pts[j], allow_near) and \
-                    segment_law_clearance(obs, pts[i], pts[j], P.check_step_m) >= P.min_clear_m:
+            if not segment_clear(grid.occ, grid.origin_ned, grid.h, pts[i], pts[j], allow_near):
+                continue
+            need = max(P.min_clear_m, min(P.comfort_m, float(c_pts[i:j + 1].min())) - 0.5 * grid.h)
+            if segment_law_clearance(obs, pts[i], pts[j], P.check_step_m, reach) >= need:
                 j_best = j
                 break
         out.append(pts[j_best])
@@ -128,7 +132,8 @@ def plan_route(obstacle_map, obs, growth, start_ned, goal_ned, params: RoutePara
     while np.prod(np.floor((hi - lo) / h) + 1) > P.max_voxels:
         h *= 1.25
     h = round(h, 4)
-    grid = build_grid(obstacle_map, growth, lo, hi, h, P.comfort_m, P.floor_m)
+    # a voxel centre must clear a grown surface by min_clear_m (the law's boxes are up to 0.05 m larger)
+    grid = build_grid(obstacle_map, np.asarray(growth, float) + P.min_clear_m, lo, hi, h, P.comfort_m, P.floor_m)
     vs, vg = _free_voxel_near(grid, start), _free_voxel_near(grid, goal)
     if vs is None or vg is None:
         which = "start" if vs is None else "goal"
@@ -141,5 +146,8 @@ def plan_route(obstacle_map, obs, growth, start_ned, goal_ned, params: RoutePara
     pts = np.vstack([start, grid.origin_ned + h * path.astype(float), goal])
     wps = _shortcut(grid, obs, pts, P)
     clear = min(segment_law_clearance(obs, a, b, P.check_step_m) for a, b in zip(wps[:-1], wps[1:]))
+    if not clear > 0.0:
+        raise NoRouteError(f"the grid's route touches the law's grown surfaces (clearance {clear:.3f} m) on the "
+                           f"{h:g} m grid: no route with room to fly")
     length = float(np.sum(np.linalg.norm(np.diff(wps, axis=0), axis=1)))
     return Route(wps, length, clear, h, grid.shape, grid.nbytes, int(expanded), grid)
