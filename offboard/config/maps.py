@@ -157,6 +157,26 @@ class ObstacleMap:
             return f"sphere obstacles[{self.sph_index[i - ncyl]}]"
         return self.prims.label[i - ncyl - nsph]
 
+    def nearest(self, p_ned: np.ndarray) -> dict | None:
+        """The obstacle whose surface is nearest p (the ground not among them): its index in
+        clearances_ned's order, label, where it is (map frame: the point of a cylinder's axis
+        nearest p, a sphere's or a primitive's centre, a plane's point) and the clearance."""
+        c = self.clearances_ned(p_ned)
+        if not len(c):
+            return None
+        i = int(np.argmin(c))
+        ncyl, nsph = len(self.cyl_radius), len(self.sph_radius)
+        p = np.asarray(p_ned, float)
+        if i < ncyl:
+            a = self.cyl_axis_ned[i]
+            where = self.cyl_point_ned[i] + float((p - self.cyl_point_ned[i]) @ a) * a
+        elif i < ncyl + nsph:
+            where = self.sph_center_ned[i - ncyl]
+        else:
+            where = self.prims.center[i - ncyl - nsph]
+        return {"index": i, "label": self.label(i), "at_map": [round(float(x), 3) for x in self.to_map_frame(where)],
+                "clearance_m": round(float(c[i]), 3)}
+
     def to_map_frame(self, v_ned: np.ndarray) -> np.ndarray:
         return frames.ned_to_map(v_ned, self.frame)
 

@@ -7,7 +7,9 @@ each means for the guarantee):
 
   v_rise    V on the estimate rose above its smallest value since the goal last changed by more
             than tol_abs + tol_rel V_ref (V_ref: V when the goal last changed; `goal_changed`
-            starts a new window: the route follower moves the goal, and V is about a fixed goal).
+            starts a new window: the route follower moves the goal, and V is about a fixed goal);
+            V low-passed over `v_smooth_s` first when the state is an estimate (its noise is not
+            the law's);
             The proof has dV/dt <= 0 along the exact flow; a rise means the model, the step,
             the actuators or a disturbance broke it;
   rate_sat  a body-rate command beyond rate_max (the law assumes unbounded inputs);
@@ -53,7 +55,7 @@ def kobs_bound(mass: float, katt: float, V: float) -> float:
 class Certificate:
     def __init__(self, *, mass: float, kobs: float, katt: float, rd: float,
                  rate_max_radps=None, thrust_range_n=None, margin_m: float = 0.0,
-                 obstacles=None, tol_rel: float = 1e-6, tol_abs: float = 1e-9,
+                 obstacles=None, tol_rel: float = 1e-6, tol_abs: float = 1e-9, v_smooth_s: float = 0.0,
                  headon_deg: float = 2.0, headon_min_speed: float = 0.1):
         """`obstacles`: an ObstacleSet-like object (cyl_point, cyl_axis, cyl_radius, sph_center,
         sph_radius; NED) for the head-on and clearance checks, or None to skip head-on."""
@@ -62,6 +64,8 @@ class Certificate:
         self.thrust_range = None if thrust_range_n is None else tuple(float(x) for x in thrust_range_n)
         self.margin = float(margin_m)
         self.tol_rel, self.tol_abs = float(tol_rel), float(tol_abs)
+        self.v_smooth_s = float(v_smooth_s)     # v_rise looks at V low-passed this much (0: raw)
+        self._V_s = None
         self.cos_headon = math.cos(math.radians(headon_deg))
         self.headon_min_speed = float(headon_min_speed)
         self._geo = None
@@ -104,7 +108,7 @@ class Certificate:
 
     def goal_changed(self) -> None:
         """The law's goal moved: V is about a new point, so its next value starts a new window."""
-        self.V_ref = self.V_win_min = None
+        self.V_ref = self.V_win_min = self._V_s = None
         self.goal_changes += 1
 
     def _evaluate(self, p, v):
@@ -126,14 +130,19 @@ class Certificate:
         if math.isfinite(V):
             if self.V0 is None:
                 self.V0 = self.V_prev = self.V_min = V
+            if self._V_s is None or self.v_smooth_s <= 0.0:
+                self._V_s = V
+            else:
+                self._V_s += (V - self._V_s) * dt / (self.v_smooth_s + dt)
+            Vs = self._V_s
             if self.V_ref is None:
-                self.V_ref = self.V_win_min = V
-            rise = V - self.V_win_min
+                self.V_ref = self.V_win_min = Vs
+            rise = Vs - self.V_win_min
             if rise > self.tol_abs + self.tol_rel * abs(self.V_ref):
                 self._flag("v_rise", t, dt)
             self.max_rise = max(self.max_rise, rise)
             self.max_rise_rel = max(self.max_rise_rel, rise / abs(self.V_ref) if self.V_ref else 0.0)
-            self.V_win_min = min(self.V_win_min, V)
+            self.V_win_min = min(self.V_win_min, Vs)
             self.V_min, self.V_prev = min(self.V_min, V), V
             self.V_max = max(self.V_max, V)
             if V > self._V_kobs:
@@ -175,7 +184,7 @@ class Certificate:
         out["cert_max_V_rise"] = self.max_rise
         out["cert_max_V_rise_rel"] = self.max_rise_rel
         out["cert_goal_changes"] = self.goal_changes
-        out["cert_v_rise_tol"] = {"abs": self.tol_abs, "rel": self.tol_rel}
+        out["cert_v_rise_tol"] = {"abs": self.tol_abs, "rel": self.tol_rel, "smooth_s": self.v_smooth_s}
         Vmax = self.V_max if self.V_max > -math.inf else 0.0
         out["cert_kobs"] = self.kobs
         out["cert_kobs_bound"] = kobs_bound(self.mass, self.katt, Vmax)

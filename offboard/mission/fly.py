@@ -204,7 +204,8 @@ def run_fly(a, log) -> int:
                             lockstep_spin_s=a.lockstep_spin_us * 1e-6, **criteria(a, inp.tolerance))
         rec = Recorder(frame) if (a.log or a.plot) else None
         mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
-        mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle))
+        mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle),
+                                           estimated=not bundled or bundled_estimator(a, inp.vehicle) != "off")
         if route is not None:
             from ..route import RouteFollower
             g = inp.gains
@@ -311,13 +312,14 @@ def criteria(a, tolerance=None) -> dict:
 # bundled simulator (7 scenes); a flight that loses the envelope sees V grow tenfold
 # (docs/ENVELOPE.md, "The certificate").
 RATE_LOOP_V_TOL = {"tol_abs": 0.1, "tol_rel": 0.02}
+ESTIMATE_V_SMOOTH_S = 0.25     # s: V on an estimated state is low-passed this much before the check
 
 
-def _certificate(inp, margin_m: float):
+def _certificate(inp, margin_m: float, estimated: bool):
     """The runtime certificate (mission/certificate.py, docs/BATCH.md) on the true obstacles."""
     from ..control import ObstacleSet
     from .certificate import Certificate
-    tol = RATE_LOOP_V_TOL
+    tol = dict(RATE_LOOP_V_TOL, v_smooth_s=ESTIMATE_V_SMOOTH_S if estimated else 0.0)
     return Certificate(mass=inp.vehicle.mass_kg, kobs=inp.gains.kobs, katt=inp.gains.katt, rd=inp.gains.rd,
                        rate_max_radps=inp.vehicle.rate_max_radps, margin_m=margin_m,
                        obstacles=ObstacleSet.from_map(inp.obstacle_map), **tol)
@@ -351,7 +353,7 @@ def _summary(r, inp, a, lockstep: bool, wall_s: float, link) -> dict:
         "thrust_sent": [fin(r.thrust_min_sent), fin(r.thrust_max_sent)],
         "max_rate_sent_radps": fin(r.max_rate_sent), "rate_saturated_ticks": r.rate_saturated_ticks,
         "envelope_ticks": r.envelope_ticks, "max_tilt_deg": fin(r.max_tilt_deg),
-        "lowest_height_m": fin(r.lowest_height_m), "crash": r.crash,
+        "lowest_height_m": fin(r.lowest_height_m), "crash": r.crash, "nearest_obstacle": r.nearest_obstacle,
         "safety_margin_m": round(margin_parts(a, inp.vehicle)[0], 4), "safety_margin_from": margin_parts(a, inp.vehicle)[1],
         "events": [e.as_dict() if hasattr(e, "as_dict") else {"text": str(e[1])}   # offboard/link/events.py
                    for e in getattr(link, "events", [])][-50:],

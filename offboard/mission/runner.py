@@ -92,6 +92,7 @@ class Report:
     max_tilt_deg: float = 0.0            # largest tilt of the attitude estimate, climb onwards
     lowest_height_m: float | None = None  # lowest estimated height above the ground once the climb was done
     crash: dict | None = None            # what the vehicle and the companion saw of a crash
+    nearest_obstacle: dict | None = None  # a margin abort's obstacle (ObstacleMap.nearest)
     V1_start: float | None = None
     hold_confirmed: bool | None = None
     events: list = field(default_factory=list)
@@ -314,6 +315,15 @@ class Mission:
                                               if s.has_position else None)}
         self._finish(Outcome.CRASHED, why + (f": {vehicle}" if vehicle else ""))
 
+    def _which(self, s) -> str:
+        """The obstacle nearest the estimate, for a margin abort: type, index, where it is."""
+        near = self.map.nearest(s.p_ned) if s.has_position else None
+        if near is None:
+            return "an obstacle"
+        self.report.nearest_obstacle = near
+        where = ", ".join(f"{x:.2f}" for x in near["at_map"])
+        return f"{near['label']} at ({where}) ({self.map.frame}), {near['clearance_m']:.2f} m from its surface"
+
     def _height(self, s) -> float | None:
         """Estimated height above the ground (the pad's estimate where the flight began on it)."""
         g = self.ctl._ground
@@ -495,7 +505,7 @@ class Mission:
             except ControlLawError as exc:
                 inside = isinstance(exc, InsideObstacleError)
                 outcome = Outcome.CLEARANCE if inside else Outcome.LAW_FAULT
-                why = (f"inside the {self.margin:.2f} m safety margin of an obstacle: {exc}" if inside
+                why = (f"inside the {self.margin:.2f} m safety margin of {self._which(s)} ({exc})" if inside
                        else f"control law: {exc}")
                 if self._offboard_confirmed and not self._hold_requested:
                     self._abort_with_hold(outcome, why)
@@ -520,7 +530,7 @@ class Mission:
                 self.report.min_clearance = clearance
             if clearance < self.margin and not self._hold_requested:
                 self._abort_with_hold(Outcome.CLEARANCE, f"clearance {clearance:.2f} m < safety margin "
-                                      f"{self.margin:.2f} m")
+                                      f"{self.margin:.2f} m: {self._which(s)}")
             if self.phase == FLY or self.phase == AT_GOAL:
                 self.report.final_error_m = _dist(s.p_ned, self.goal_ned)
         elif self.phase == EXIT_HOLD and self.report.reached and s.has_position:

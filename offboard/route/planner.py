@@ -31,7 +31,7 @@ class RouteParams:
     resolution_m: float = 0.25     # voxel edge; coarsened (and said) when the grid would pass max_voxels
     max_voxels: int = 24_000_000
     comfort_m: float = 0.5         # extra clearance the route prefers beyond the margin
-    near_cost: float = 2.0         # extra cost per metre inside that band
+    near_cost: float = 0.25        # extra cost per metre inside that band: a route is at most 1.25x the shortest
     floor_m: float = 0.5           # the route stays this high above the ground
     pad_m: float = 3.0             # the planning region around the start, goal and nearby obstacles
     check_step_m: float = 0.05     # exact segment check: sample spacing
