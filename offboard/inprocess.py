@@ -30,12 +30,13 @@ class Trace:
     reached: bool
     time_to_goal: float | None
     failure: str | None       # None, or why the run stopped early (e.g. inside an obstacle)
+    goal_changes: tuple = ()  # step indices at which the law's goal moved (a route follower's)
 
 
 def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: float,
         t_max: float, pos_tol: float = 0.1, vel_tol: float = 0.05, stepper=step_arrays,
         wind: dict | None = None, plant_drag: float | None = None, law_knows_mean_wind: bool = False,
-        observer=None) -> Trace:
+        observer=None, goal_source=None, goal_every_s: float = 0.1) -> Trace:
     """Fly from rest at the start to the goal; stop when within tolerances or at t_max.
 
     Steps with the compiled `offboard.dynamics.step_arrays` (the numpy `step_semi_implicit`'s
@@ -44,7 +45,9 @@ def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: 
     linear drag `plant_drag` (default: the law's c_drag) acts on v - w(t). With
     `law_knows_mean_wind` the law's known force includes the mean wind's drag c_drag w_mean (an
     ideal estimate of the steady part; gusts stay unmodelled). `observer(k, t, p, v, R, w, u, cmd)`
-    is called after every law evaluation (the runtime certificate)."""
+    is called after every law evaluation (the runtime certificate). `goal_source(p)` (a route
+    follower's `update`), when given, chooses the law's goal every `goal_every_s`; the run ends at
+    the final goal p_goal_ned as before, and `Trace.goal_changes` lists where the goal moved."""
     m = params.mass
     u0 = float(np.linalg.norm(params.f0_ned))
     p, v, R, w = np.asarray(p_start_ned, float).copy(), np.zeros(3), np.eye(3), np.zeros(3)
@@ -65,7 +68,15 @@ def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: 
     T, P, V, U = np.empty(n_max), np.empty((n_max, 3)), np.empty((n_max, 3)), np.empty(n_max)
     TAU, V2, VD = np.empty((n_max, 3)), np.empty(n_max), np.empty(n_max)
     reached, t_goal, failure, k = False, None, None, 0
+    final = goal.copy()
+    every = max(1, int(round(goal_every_s / dt)))
+    changes = []
     for k in range(n_max):
+        if goal_source is not None and k % every == 0:
+            g = np.asarray(goal_source(p), float)
+            if not np.array_equal(g, goal):
+                goal = g.copy()
+                changes.append(k)
         try:
             cmd = torque_command(p, v, R, w, u, ud, goal, params, obstacles)
         except InsideObstacleError as exc:
@@ -78,7 +89,7 @@ def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: 
         TAU[k], V2[k], VD[k] = cmd.tau_frd, cmd.V2, cmd.Vdot2
         if observer is not None:
             observer(k, k * dt, p, v, R, w, u, cmd)
-        dp = p - goal
+        dp = p - final
         if math.sqrt(dp @ dp) < pos_tol and math.sqrt(v @ v) < vel_tol:
             reached, t_goal = True, k * dt
             k += 1
@@ -89,7 +100,7 @@ def run(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: 
             R = reorthonormalize(R)
     else:
         k = n_max
-    return Trace(T[:k], P[:k], V[:k], U[:k], TAU[:k], V2[:k], VD[:k], reached, t_goal, failure)
+    return Trace(T[:k], P[:k], V[:k], U[:k], TAU[:k], V2[:k], VD[:k], reached, t_goal, failure, tuple(changes))
 
 
 def run_reference(p_start_ned, p_goal_ned, params: LawParams, obstacles: ObstacleSet, dt: float,

@@ -51,14 +51,14 @@ def pytest_collection_modifyitems(config, items):
 
 
 def fly(name: str, case: str, seed: int = 0, backend: str = "pymavlink", timeout_s: float = 240.0,
-        extra: str = "", hover_s: float | None = None, env: dict | None = None) -> Flight:
+        extra: str = "", hover_s: float | None = None, env: dict | None = None, scene: str = "forest") -> Flight:
     """One PX4 boot + one driver case; returns the recorded flight (artifacts kept in ARTIFACTS)."""
     out = ARTIFACTS / name
     if out.exists():
         shutil.rmtree(out)
     out.mkdir(parents=True)
     cmd = [str(LAUNCHER), "--log-dir", str(out / "px4"), "--", sys.executable, "-m", "tests.px4.driver",
-           "--case", case, "--seed", str(seed), "--backend", backend, "--out", str(out)]
+           "--case", case, "--seed", str(seed), "--backend", backend, "--out", str(out), "--scene", scene]
     if extra:
         cmd += [f"--extra={extra}"]
     if hover_s is not None:

@@ -23,6 +23,7 @@ from pathlib import Path
 import yaml
 
 from .forests import forest_around_home
+from .scenes import headon_around_home, scene_around_home
 from .rig import Gcs, Relay, Truth, free_udp_port, mavlink
 
 ACTION_AFTER_FLY_S = 8.0      # takeover / kill / stale: this long after the companion enters `fly`
@@ -105,6 +106,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="tests.px4.driver")
     ap.add_argument("--case", required=True, choices=("forest", "takeover", "kill", "stale", "hover", "px4hold"))
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--scene", default="forest",
+                    help="forest (seeded, forests.py), headon (a trunk on a seeded straight line) or a bundled "
+                         "scenario laid around home (scenes.py)")
     ap.add_argument("--backend", default="pymavlink", choices=("pymavlink", "mavsdk"))
     ap.add_argument("--hover-s", type=float, default=40.0)
     ap.add_argument("--extra", default="", help="extra `offboard fly` arguments (space separated)")
@@ -131,7 +135,13 @@ def main(argv=None) -> int:
         if a.case == "px4hold":
             meta.update(_takeoff_and_hold(gcs, 2.5, a.hover_s))
             return 0
-        doc, start, goal = forest_around_home(a.seed, home_ned=(home[0], home[1], 0.0))
+        if a.scene == "forest":
+            doc, start, goal = forest_around_home(a.seed, home_ned=(home[0], home[1], 0.0))
+        elif a.scene == "headon":
+            doc, start, goal = headon_around_home(a.seed, home_ned=(home[0], home[1], 0.0))
+        else:
+            doc, start, goal = scene_around_home(a.scene, home_ned=(home[0], home[1], 0.0))
+        meta["scene"] = a.scene
         if a.case == "hover":
             goal = start
         map_path = out / "map.yaml"

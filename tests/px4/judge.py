@@ -78,6 +78,22 @@ class Flight:
         u /= np.linalg.norm(u)
         return float(max(0.0, np.max((self.p_ned[m] - goal) @ u)))
 
+    def height_above_ground(self) -> np.ndarray:
+        """Truth height above the take-off spot (SIH's ground there), per sample."""
+        return self.p_ned[0, 2] - self.p_ned[:, 2]
+
+    def tilt_deg(self) -> np.ndarray:
+        """Truth tilt (body z from NED down), per sample."""
+        return np.array([frames.tilt_deg(q) for q in self.q_wxyz])
+
+    def envelope(self, t0: float | None, t1: float | None) -> dict:
+        """The lowest truth height and the largest truth tilt between t0 and t1 (wall times)."""
+        m = self.window(t0, t1)
+        if not m.any():
+            return {"truth_lowest_height_m": None, "truth_max_tilt_deg": None}
+        return {"truth_lowest_height_m": round(float(self.height_above_ground()[m].min()), 3),
+                "truth_max_tilt_deg": round(float(self.tilt_deg()[m].max()), 2)}
+
     def companion_event_time(self, event: str) -> float | None:
         for e in self.events:
             if e.get("event") == event:

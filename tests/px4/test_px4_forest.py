@@ -11,7 +11,9 @@ from offboard.config import load_vehicle
 
 from .conftest import REPO, fly
 
-RADIUS_M = load_vehicle(REPO / "configs" / "vehicles" / "px4_sih_quadx.yaml").radius_m
+VEHICLE = load_vehicle(REPO / "configs" / "vehicles" / "px4_sih_quadx.yaml")
+RADIUS_M = VEHICLE.radius_m
+MIN_HEIGHT_M = 0.3            # truth, after the climb: issue 17's bound
 FAILSAFE_MODES = {"POSCTL", "ALTCTL", "AUTO.LAND", "AUTO.RTL", "AUTO.PRECLAND", "STABILIZED", "MANUAL"}
 
 
@@ -36,7 +38,12 @@ def figures(f) -> dict:
            "truth_goal_error_in_hold_m": round(float(f.distance_to_goal()[after].max()), 3) if after.any() else None,
            "truth_yaw_range_deg": round(float(np.ptp(yaw[in_fly])), 1) if in_fly.any() else None,
            "modes": [m for _, m, _ in f.gcs["modes"]], "setpoints": len(f.setpoints),
-           "rate_saturated_ticks": s["rate_saturated_ticks"]}
+           "rate_saturated_ticks": s["rate_saturated_ticks"], "scene": f.meta.get("scene", "forest"),
+           "estimate_max_tilt_deg": s.get("max_tilt_deg"), "estimate_lowest_height_m": s.get("lowest_height_m"),
+           "envelope_ticks": s.get("envelope_ticks"), "cert_clean": (s.get("certificate") or {}).get("cert_clean"),
+           # the climb's first sample onward (tilt) and the flight after the climb (height), truth
+           "truth_max_tilt_deg": f.envelope(f.companion_phase_time("climb"), t_exit)["truth_max_tilt_deg"],
+           "truth_lowest_height_m": f.envelope(fly_t, t_exit)["truth_lowest_height_m"]}
     (f.out / "figures.json").write_text(json.dumps(doc, indent=1) + "\n")
     print(json.dumps(doc))
     return doc
@@ -46,6 +53,9 @@ def check_forest_flight(f) -> None:
     doc = figures(f)
     s = f.summary
     assert s["outcome"] == "reached" and s["exit_code"] == 0, s["reason"]
+    assert doc["truth_lowest_height_m"] >= MIN_HEIGHT_M, doc        # never near the ground after the climb
+    assert doc["truth_max_tilt_deg"] <= VEHICLE.tilt_max_deg, doc   # never tilted past MPC_TILTMAX_AIR
+    assert doc["rate_saturated_ticks"] == 0, doc
     assert f.companion_event_time("reached") is not None
     assert f.setpoints_ok(), "a setpoint out of range or not finite reached PX4"
     assert doc["truth_min_clearance_m"] > RADIUS_M, doc

@@ -1,0 +1,19 @@
+"""Issue 17 on real PX4 SITL: scenes near surfaces flown on the companion's defaults, judged on
+SIH's truth (reached, clearance > the vehicle's radius, never below 0.3 m after the climb, never
+tilted past MPC_TILTMAX_AIR, no rate-saturated setpoint). The bundled simulator flies the same
+scenes in tests/envelope/; scripts/px4_envelope_study.py flies many more, on demand."""
+from __future__ import annotations
+
+import pytest
+
+from .conftest import fly
+from .test_px4_forest import check_forest_flight
+
+
+@pytest.mark.parametrize("scene", ["double_pillar", "wall_gap"])
+def test_scene_around_home(scene):
+    check_forest_flight(fly(f"scene_{scene}", "forest", scene=scene))
+
+
+def test_headon_trunk_at_cruise_speed():
+    check_forest_flight(fly("headon_0", "forest", seed=0, scene="headon"))
