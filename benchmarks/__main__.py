@@ -21,6 +21,9 @@ GOALS = {  # key: (limit, "<=" | ">="), the issue's goals on a 2-core machine
     "lockstep_vs_pingpong": (0.5, ">="),
     "jitter_p99_ms": (1.0, "<="), "latency_p99_ms": (2.0, "<="), "memory_growth_pct": (5.0, "<="),
     "boxes_ratio_100k_vs_100": (1.2, "<="), "map_ratio_100k_vs_100": (1.2, "<="),
+    "route_city_plan_s": (2.0, "<="),
+    **{f"env_{n}_rate_saturated_ticks": (0, "<=") for n in ("double_pillar", "wall_gap", "wall_square",
+                                                            "ceiling_room", "headon_trunk")},
 }
 
 
@@ -98,6 +101,11 @@ def run(quick: bool, long: bool, log=print) -> dict:
     out.update(robustness.sim_rates(4.0 if quick else 8.0))
     log("100k fuzz frames into the simulator ...")
     out.update(robustness.sim_fuzz())
+    from . import route
+    log("route planning: the 200 x 200 x 30 m city, 100,000 boxes ...")
+    out.update(route.bench_route(quick))
+    log("the envelope scenes through the bundled simulator ...")
+    out.update(route.bench_envelope())
     t_rt = 6.0 if quick else 15.0
     log(f"real time 250 Hz, {t_rt:g} s ...")
     rt = loops.realtime_latency(t_rt)
@@ -168,6 +176,20 @@ ROWS = [
     ("Real time: telemetry-to-setpoint latency p50", "latency_p50_ms", "ms"),
     ("Real time: telemetry-to-setpoint latency p99", "latency_p99_ms", "ms"),
     ("Real time: tick wake-up to setpoint (compute) p99", "compute_p99_ms", "ms"),
+    ("Route: 200 x 200 x 30 m city (2.5 m doors, margin 0.75 m), corner to corner: plan", "route_city_plan_s", "s"),
+    ("... its grid's resolution", "route_city_resolution_m", "m"),
+    ("... its grid (1 byte a voxel) / the search's arrays (13 bytes a voxel)", "route_city_grid_mb", "MB"),
+    ("... the search's arrays", "route_city_search_mb", "MB"),
+    ("... route length / straight line", "route_city_length_m", "m"),
+    ("... loading the map", "route_city_load_s", "s"),
+    ("Route: 100,000 boxes over 200 x 200 m: load", "route_boxes_load_s", "s"),
+    ("... plan", "route_boxes_plan_s", "s"),
+    *[(f"Envelope scene {n} (bundled simulator, estimator on): {what}", f"env_{n}_{key}", unit)
+      for n in ("double_pillar", "wall_gap", "wall_square", "ceiling_room", "headon_trunk")
+      for what, key, unit in (("rate-saturated ticks", "rate_saturated_ticks", "ticks"),
+                              ("largest rate sent", "max_rate_radps", "rad/s"),
+                              ("largest tilt (estimate)", "max_tilt_deg", "deg"),
+                              ("time to goal", "time_to_goal_s", "s"))],
     ("Companion peak RSS", "memory_peak_mb", "MB"),
     ("Companion RSS growth over the flight", "memory_growth_pct", "%"),
     ("... extrapolated to a 10-minute flight", "memory_growth_pct_10min_extrapolated", "%"),

@@ -11,6 +11,9 @@ dense_forest  (format 2) the regression of issue 10: 34 trees (68 obstacles) on 
               velocity down toward the ground; start 1.5 m up.
 city          (format 2) a city block: buildings (boxes, some rotated) on a ground, a wall across
               the street with a gap, a ceiling (a half-space) over it all.
+big_city      (format 2) a 200 x 200 x 30 m city: blocks of four buildings on a grid, alleys walled
+              off but for 2.5 m doors (the route planner's benchmark).
+box_field     (format 2) 100,000 small boxes over 200 x 200 m (a map that must load and plan).
 """
 from __future__ import annotations
 
@@ -119,8 +122,63 @@ def city(seed: int) -> dict:
     return {"version": 2, "frame": "ENU", "ground": {"z": 0.0}, "obstacles": obstacles}
 
 
+BIG_CITY_START = (-95.0, -95.0, 2.0)
+BIG_CITY_GOAL = (95.0, 95.0, 2.0)
+
+
+def big_city(seed: int, size_m: float = 200.0, block_m: float = 40.0, street_m: float = 10.0,
+             door_m: float = 2.5, height_limit_m: float = 30.0) -> dict:
+    """A city of size_m x size_m under height_limit_m (a ceiling: no way over): blocks of
+    block_m on a grid, streets of street_m between them; each block four buildings (8-28 m) with
+    walls (8 m) closing the alleys between them but for a door of door_m, so the way across the
+    city runs along the streets, or through the doors. The planning benchmark of issue 18."""
+    rng = np.random.default_rng(seed)
+    obstacles = []
+    half = size_m / 2
+    n = int(size_m // block_m)
+    for i in range(n):
+        for j in range(n):
+            x0 = -half + i * block_m + street_m / 2
+            y0 = -half + j * block_m + street_m / 2
+            inner = block_m - street_m                      # the block's built square
+            alley = float(rng.uniform(3.0, 5.0))            # between its four buildings
+            w = (inner - alley) / 2
+            for bx in (0, 1):
+                for by in (0, 1):
+                    h = float(rng.uniform(8.0, min(28.0, height_limit_m - 2.0)))
+                    cx, cy = x0 + w / 2 + bx * (w + alley), y0 + w / 2 + by * (w + alley)
+                    obstacles.append({"type": "box", "center": [round(cx, 3), round(cy, 3), round(h / 2, 3)],
+                                      "size": [round(w, 3), round(w, 3), round(h, 3)]})
+            # walls across the two alleys, each with a door at a seeded place
+            ax, ay = x0 + w + alley / 2, y0 + w + alley / 2
+            for along_x in (True, False):
+                d = float(rng.uniform(0.2, 0.8)) * (inner - door_m)
+                lo, hi = (x0, x0 + inner) if along_x else (y0, y0 + inner)
+                for a, b in ((lo, lo + d), (lo + d + door_m, hi)):
+                    if along_x:
+                        obstacles.append({"type": "box", "min": [round(a, 3), round(ay - 0.2, 3), 0.0],
+                                          "max": [round(b, 3), round(ay + 0.2, 3), 8.0]})
+                    else:
+                        obstacles.append({"type": "box", "min": [round(ax - 0.2, 3), round(a, 3), 0.0],
+                                          "max": [round(ax + 0.2, 3), round(b, 3), 8.0]})
+    return {"version": 2, "frame": "ENU", "ground": {"z": 0.0},
+            "bounds": {"extents": [-half, half, -half, half, 0.0, height_limit_m]}, "obstacles": obstacles}
+
+
+def box_field(seed: int, n: int = 100_000, size_m: float = 200.0) -> dict:
+    """n small boxes (0.2-0.6 m) scattered over size_m x size_m, 0-4 m up: a map that must still
+    load and plan (issue 18)."""
+    rng = np.random.default_rng(seed)
+    c = np.column_stack([rng.uniform(-size_m / 2, size_m / 2, n), rng.uniform(-size_m / 2, size_m / 2, n),
+                         rng.uniform(0.3, 4.0, n)])
+    sz = rng.uniform(0.2, 0.6, (n, 3))
+    obstacles = [{"type": "box", "center": [round(float(x), 3) for x in c[k]], "size": [round(float(x), 3) for x in sz[k]]}
+                 for k in range(n)]
+    return {"version": 2, "frame": "ENU", "ground": {"z": 0.0}, "obstacles": obstacles}
+
+
 GENERATORS = {"forest": forest, "debris": debris, "forest_ground": forest_ground,
-              "dense_forest": dense_forest, "city": city}
+              "dense_forest": dense_forest, "city": city, "big_city": big_city}
 
 
 def write(kind: str, seed: int, path) -> None:

@@ -28,6 +28,8 @@ NEUTRAL_ALLOWED = STDLIB | {"numpy", "numba", "yaml", "plyfile", "mavlink_px4"} 
 SIM_ALLOWED = STDLIB | {"numpy", "numba", "yaml", "pymavlink", "mavlink_px4", "sim"} | NEUTRAL
 LINK_ALLOWED = STDLIB | {"numpy", "pymavlink", "mavsdk", "mavlink_px4", "offboard.link", "offboard.frames",
                         "offboard.px4", "offboard.setpoint"}
+ROUTE_ALLOWED = {"numpy", "numba", "math", "dataclasses", "typing", "__future__", "offboard.route",
+                 "offboard.geometry"}
 
 
 def imports_of(path: Path, package: str | None = None) -> set[str]:
@@ -71,6 +73,12 @@ def _neutral_files() -> list[Path]:
 
 def _bad(path: Path, allowed: set[str], package: str | None = None) -> set[str]:
     return {n for n in imports_of(path, package) if not covered(n, allowed)}
+
+
+@pytest.mark.parametrize("path", sources("offboard/route"), ids=_ids)
+def test_the_route_planner_is_pure(path):
+    bad = _bad(path, ROUTE_ALLOWED)
+    assert not bad, f"{_ids(path)} imports {sorted(bad)} (the route: {sorted(ROUTE_ALLOWED)})"
 
 
 @pytest.mark.parametrize("path", sources("offboard/control"), ids=_ids)

@@ -207,11 +207,13 @@ def run_fly(a, log) -> int:
         mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle),
                                            estimated=not bundled or bundled_estimator(a, inp.vehicle) != "off")
         if route is not None:
-            from ..route import RouteFollower
-            g = inp.gains
-            mission.follower = RouteFollower(route, ctl.obstacles, kp=g.kp, L=g.goal_saturation_m, kv=g.kv,
-                                             v_max=g.route_v_max_mps, c_v=g.route_speed_per_m,
-                                             v_min=g.route_v_min_mps)
+            mission.follower = follower_for(route, ctl, inp.gains)
+
+            def replan(p_ned, avoid, _m=inp.obstacle_map, _margin=safety_margin(a, inp.vehicle)):
+                from .routing import plan_for
+                r, _ = plan_for(_m, _margin, p_ned, goal_ned, avoid=avoid)
+                return follower_for(r, ctl, inp.gains)
+            mission.replan = replan
         _install_signals(mission)
         n0 = [0, time.monotonic()]
         on_tick = (lambda ms: _status_line(ms, t0, n0)) if sys.stderr.isatty() and not a.quiet else None
@@ -225,6 +227,9 @@ def run_fly(a, log) -> int:
         if route is not None:
             summary["route"] = dict(route.as_dict(inp.obstacle_map.to_map_frame), plan_s=round(plan_s, 3),
                                     switches=mission.follower.switches)
+            if mission.follower.route is not route:     # replanned after a stall: the route flown last
+                summary["route_flown"] = mission.follower.route.as_dict(inp.obstacle_map.to_map_frame)
+        summary["stalls"], summary["replans"] = report.stalls, report.replans
         sp = getattr(mission.clock, "spinner", None)
         if sp is not None:      # lockstep's waits: spun (a core was free) or blocked at once
             summary["lockstep_spin"] = {"spin_us": round(sp.spin_s * 1e6, 1), "waits_spun": sp.spun,
@@ -259,6 +264,13 @@ def run_fly(a, log) -> int:
             "outcome", "reason", "reached", "time_to_goal", "min_clearance", "final_error_m",
             "collisions", "setpoints_sent", "setpoint_rate_hz")}))
     return exit_code(Outcome(summary["outcome"]))
+
+
+def follower_for(route, ctl, g):
+    """The route follower for a route, with the gains' speed governor (docs/ROUTE.md)."""
+    from ..route import RouteFollower
+    return RouteFollower(route, ctl.obstacles, kp=g.kp, L=g.goal_saturation_m, kv=g.kv, v_max=g.route_v_max_mps,
+                         c_v=g.route_speed_per_m, v_min=g.route_v_min_mps)
 
 
 def bundled_estimator(a, vehicle) -> str:

@@ -14,13 +14,13 @@ from .controller import fitted_margins
 BISECTIONS = 7          # margin scale found to 1/128 of the margin
 
 
-def _plan(obstacle_map, growth, pts, params, extra_points) -> Route:
+def _plan(obstacle_map, growth, pts, params, extra_points, avoid=()) -> Route:
     obs = ObstacleSet.from_map(obstacle_map, inflate_m=growth)
-    return plan_route(obstacle_map, obs, growth, pts[0], pts[1], params, extra_points)
+    return plan_route(obstacle_map, obs, growth, pts[0], pts[1], params, extra_points, avoid)
 
 
 def plan_for(obstacle_map, margin_m: float, start_ned, goal_ned, params: RouteParams | None = None,
-             extra_points=(), hint: str = "") -> tuple[Route, float]:
+             extra_points=(), hint: str = "", avoid=()) -> tuple[Route, float]:
     """(route, planning seconds) from start to goal, NED, on the map grown as the law grows it
     (`fitted_margins` about the start, the goal and `extra_points`). Raises NoRouteError whose
     message names the narrowest passage, where it is and the margin that would fit it (`hint`
@@ -30,8 +30,10 @@ def plan_for(obstacle_map, margin_m: float, start_ned, goal_ned, params: RoutePa
     growth, _ = fitted_margins(obstacle_map, margin_m, pts)
     t0 = time.perf_counter()
     try:
-        route = _plan(obstacle_map, growth, pts, params, extra_points)
+        route = _plan(obstacle_map, growth, pts, params, extra_points, avoid)
     except NoRouteError as exc:
+        if avoid:            # a replan round a stall: no diagnosis (the marked regions are not the map's)
+            raise
         raise _diagnosed(obstacle_map, growth, margin_m, pts, params, extra_points, exc, hint) from None
     return route, time.perf_counter() - t0
 

@@ -21,6 +21,7 @@ from ..frames import tilt_deg
 from .clock import LockstepClock, LockstepStall, RealtimeClock
 from .controller import Controller
 from .outcome import Outcome
+from .progress import ProgressMonitor
 
 MAV_CMD_DO_SET_MODE, MAV_CMD_COMPONENT_ARM_DISARM = mv.MAV_CMD_DO_SET_MODE, mv.MAV_CMD_COMPONENT_ARM_DISARM
 ACK_ACCEPTED, ACK_IN_PROGRESS = mv.MAV_RESULT_ACCEPTED, mv.MAV_RESULT_IN_PROGRESS
@@ -93,6 +94,8 @@ class Report:
     lowest_height_m: float | None = None  # lowest estimated height above the ground once the climb was done
     crash: dict | None = None            # what the vehicle and the companion saw of a crash
     nearest_obstacle: dict | None = None  # a margin abort's obstacle (ObstacleMap.nearest)
+    stalls: list = field(default_factory=list)   # where and when the progress monitor saw a stall
+    replans: int = 0
     V1_start: float | None = None
     hold_confirmed: bool | None = None
     events: list = field(default_factory=list)
@@ -125,6 +128,9 @@ class Mission:
         self._interrupt: str | None = None
         self._held_since: float | None = None   # dwell timer of the climb / goal criteria
         self.follower = None           # optional route.RouteFollower: the law's goal is its subgoal
+        self.replan = None             # optional callable(p_ned, avoid) -> RouteFollower (raises NoRouteError)
+        self.progress = ProgressMonitor()
+        self._avoid: list = []         # (centre NED, radius) regions marked after stalls
         self._t0 = None                # clock time of the first tick: mission time starts there
         self._cert_target = None       # the goal the certificate's V window is about
         self._t_route = -1e9
@@ -382,6 +388,8 @@ class Mission:
             if self._t_fly is None:
                 self._t_fly = self.clock.now()
             self.target_ned = self._subgoal(s)
+            if self._stalled(s):
+                return
             if self._held(s, self.goal_ned, cfg.pos_tol_m, cfg.vel_tol_mps) >= cfg.dwell_s:
                 self.report.reached = True
                 self.report.time_to_goal = round(self._held_since - self._t_fly, 3)
@@ -407,6 +415,41 @@ class Mission:
                 landed = s.landed_state == LANDED_ON_GROUND
                 self._finish(Outcome.LANDED if landed else Outcome.TIMEOUT,
                              "landed" if landed else "landing not finished in time")
+
+    MAX_REPLANS = 2
+    STALL_REGION_M = 1.5      # the region marked after a stall: this radius, about 1 m ahead on the route
+
+    def _stalled(self, s) -> bool:
+        """Progress check (progress.py); on a stall, replan round the marked region, or Hold as
+        STALLED when there is no route to replan or replanning did not help."""
+        if not s.has_position:
+            return False
+        f = self.follower
+        remaining = f.remaining_m if f is not None else _dist(s.p_ned, self.goal_ned)
+        if not self.progress.update(self.mission_t(), remaining, self.cfg.pos_tol_m):
+            return False
+        where = [round(float(x), 3) for x in self.map.to_map_frame(s.p_ned)]
+        self.report.stalls.append({"t_mission": round(self.mission_t(), 3), "at_map": where,
+                                   "remaining_m": round(remaining, 3)})
+        self.log("stall", at_map=where, remaining_m=round(remaining, 3), t_mission=round(self.mission_t(), 3))
+        if f is not None and self.replan is not None and self.report.replans < self.MAX_REPLANS:
+            self._avoid.append((f.ahead_ned(1.0), self.STALL_REGION_M))
+            try:
+                self.follower = self.replan(np.array(s.p_ned, float), list(self._avoid))
+            except ValueError as exc:          # NoRouteError: nothing left round the stall
+                self._abort_with_hold(Outcome.STALLED, f"stalled {remaining:.1f} m from the goal and no route "
+                                      f"round it ({exc})")
+                return True
+            self.report.replans += 1
+            self.progress.reset()
+            self._t_route = -1e9
+            self.log("replan", waypoints=len(self.follower.route.waypoints_ned),
+                     length_m=round(self.follower.route.length_m, 2))
+            return False
+        self._abort_with_hold(Outcome.STALLED, f"stalled {remaining:.1f} m from the goal: less than "
+                              f"{self.progress.min_progress_m:g} m of progress in {self.progress.window_s:g} s"
+                              + (f" after {self.report.replans} replans" if self.report.replans else ""))
+        return True
 
     def _subgoal(self, s) -> np.ndarray:
         """The route follower's subgoal (re-chosen every route_update_s), else the goal."""

@@ -61,10 +61,16 @@ class RouteFollower:
         self.switches = 0              # updates that moved the subgoal
         self.v_lim = self.v_max
         self.goal = self.pts[0].copy()   # the law's goal (set by update)
+        self.remaining_m = float(self.sigma[-1])   # the route still to fly from the vehicle (update)
 
     @property
     def subgoal_ned(self) -> np.ndarray:
         return self.goal
+
+    def ahead_ned(self, dist_m: float) -> np.ndarray:
+        """The route point dist_m ahead of the vehicle's place on it."""
+        j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + dist_m, side="right")) - 1
+        return self.pts[min(len(self.pts) - 1, max(self.i_p, j))]
 
     @property
     def done(self) -> bool:
@@ -86,6 +92,7 @@ class RouteFollower:
         w = min(n, self.i_p + 1 + int(self.look_m / max(1e-9, self.sigma[-1] / max(1, n - 1))) + 40)
         d = np.linalg.norm(self.pts[self.i_p:w] - p, axis=1)
         self.i_p += int(np.argmin(d))
+        self.remaining_m = float(self.sigma[-1] - self.sigma[self.i_p] + np.min(d))
         ahead = self.sigma <= self.sigma[self.i_p] + self.look_m
         s_gov = min(float(self.clear[self.i_p:][ahead[self.i_p:]].min()), law_clearance(self.obs, p, 5.0))
         self.v_lim = min(self.v_max, self.v_min + self.c_v * max(0.0, s_gov))

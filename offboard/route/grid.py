@@ -211,3 +211,16 @@ def _mark_below(occ, lo, h, z_floor, z_comfort):
             for j in range(occ.shape[1]):
                 if occ[i, j, k] < v:
                     occ[i, j, k] = v
+
+
+def mark_ball(grid: VoxelGrid, center_ned, radius_m: float) -> None:
+    """Block every voxel whose centre is within radius_m of a point (a region to stay out of)."""
+    c = np.asarray(center_ned, float)
+    lo = np.maximum(0, np.floor((c - radius_m - grid.origin_ned) / grid.h).astype(int))
+    hi = np.minimum(np.array(grid.occ.shape) - 1, np.ceil((c + radius_m - grid.origin_ned) / grid.h).astype(int))
+    if np.any(hi < lo):
+        return
+    ii, jj, kk = np.meshgrid(*(np.arange(lo[k], hi[k] + 1) for k in range(3)), indexing="ij")
+    q = grid.origin_ned + grid.h * np.stack([ii, jj, kk], axis=-1)
+    inside = np.linalg.norm(q - c, axis=-1) <= radius_m
+    grid.occ[ii[inside], jj[inside], kk[inside]] = BLOCKED

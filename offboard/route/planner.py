@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .grid import BLOCKED, NEAR, VoxelGrid, build_grid, grid_extent
+from .grid import BLOCKED, NEAR, VoxelGrid, build_grid, grid_extent, mark_ball
 from .search import astar, segment_clear
 
 
@@ -112,7 +112,7 @@ def _shortcut(grid: VoxelGrid, obs, pts: np.ndarray, P: RouteParams) -> np.ndarr
             allow_near = grid.occ[grid.index(pts[j])] == NEAR or grid.occ[grid.index(pts[i])] == NEAR
             if not segment_clear(grid.occ, grid.origin_ned, grid.h, pts[i], pts[j], allow_near):
                 continue
-            need = max(P.min_clear_m, min(P.comfort_m, float(c_pts[i:j + 1].min())) - 0.5 * grid.h)
+            need = max(P.min_clear_m, 0.8 * min(P.comfort_m, float(c_pts[i:j + 1].min())))
             if segment_law_clearance(obs, pts[i], pts[j], P.check_step_m, reach) >= need:
                 j_best = j
                 break
@@ -122,9 +122,10 @@ def _shortcut(grid: VoxelGrid, obs, pts: np.ndarray, P: RouteParams) -> np.ndarr
 
 
 def plan_route(obstacle_map, obs, growth, start_ned, goal_ned, params: RouteParams = RouteParams(),
-               extra_points=()) -> Route:
+               extra_points=(), avoid=()) -> Route:
     """Route from start to goal (NED). `obs`: the law's grown ObstacleSet (for the exact checks);
-    `growth`: each obstacle's margin (clearances_ned order). Raises NoRouteError."""
+    `growth`: each obstacle's margin (clearances_ned order); `avoid`: (centre NED, radius m) regions
+    the route may not enter (where a flight stalled). Raises NoRouteError."""
     P = params
     start, goal = np.asarray(start_ned, float), np.asarray(goal_ned, float)
     lo, hi = grid_extent(obstacle_map, [start, goal, *extra_points], P.pad_m, max(2.0, P.pad_m / 1.5))
@@ -134,6 +135,8 @@ def plan_route(obstacle_map, obs, growth, start_ned, goal_ned, params: RoutePara
     h = round(h, 4)
     # a voxel centre must clear a grown surface by min_clear_m (the law's boxes are up to 0.05 m larger)
     grid = build_grid(obstacle_map, np.asarray(growth, float) + P.min_clear_m, lo, hi, h, P.comfort_m, P.floor_m)
+    for c, r in avoid:
+        mark_ball(grid, c, r)
     vs, vg = _free_voxel_near(grid, start), _free_voxel_near(grid, goal)
     if vs is None or vg is None:
         which = "start" if vs is None else "goal"

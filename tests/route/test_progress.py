@@ -1,0 +1,52 @@
+"""Stall detection (offboard/mission/progress.py) and replanning round a marked region."""
+import numpy as np
+
+from offboard.config import load_scenario
+from offboard.mission.progress import ProgressMonitor
+from offboard.mission.routing import plan_for
+
+from .test_route import CONFIGS
+
+
+def test_steady_progress_is_never_a_stall():
+    m = ProgressMonitor()
+    for k in range(400):                       # 0.3 m/s, the slowest the route follower settles at
+        assert not m.update(0.1 * k, 30.0 - 0.03 * k, 0.5)
+
+
+def test_no_progress_for_the_window_is_a_stall():
+    m = ProgressMonitor(window_s=8.0, min_progress_m=0.5)
+    stalled = [m.update(0.1 * k, 10.0 - 0.001 * k, 0.5) for k in range(120)]
+    assert not any(stalled[:80]) and all(stalled[81:])
+
+
+def test_near_the_goal_it_takes_a_tenth_of_the_distance_in_the_window():
+    m = ProgressMonitor()
+    # an exponential approach (time constant 3 s) from 1.9 m: never a stall, down to the tolerance
+    assert not any(m.update(0.1 * k, 1.9 * np.exp(-0.1 * k / 3.0), 0.5) for k in range(200))
+    m.reset()
+    assert any(m.update(0.1 * k, 1.5 - 0.001 * k, 0.5) for k in range(200))     # creeping: 0.08 m in 8 s
+
+
+def test_within_the_tolerance_is_never_a_stall():
+    m = ProgressMonitor()
+    assert not any(m.update(0.1 * k, 0.4, 0.5) for k in range(200))
+
+
+def test_replanning_round_a_marked_region_takes_the_other_way():
+    """The U-trap: the route goes round one side of the U; mark that side as a stall region and
+    the route must go round the other; with both sides marked there is no way."""
+    sc = load_scenario(CONFIGS / "scenarios" / "u_trap.yaml")
+    m = sc.map.with_ground_default(9.81)
+    s, g = m.from_map_frame(sc.start_map), m.from_map_frame(sc.goal_map)
+    r0, _ = plan_for(m, 0.75, s, g)
+    side = float(np.sign(np.mean(r0.waypoints_ned[1:-1, 1])))      # NED east: the U's east or west side
+    mark = np.array([4.0, 4.5 * side, -1.5])                       # beside the U, half way along it
+    r1, _ = plan_for(m, 0.75, s, g, avoid=[(mark, 3.0)])
+    assert np.sign(np.mean(r1.waypoints_ned[1:-1, 1])) == -side
+    other = mark * np.array([1.0, -1.0, 1.0])
+    r2, _ = plan_for(m, 0.75, s, g, avoid=[(mark, 3.0), (other, 3.0)])      # both marked: wider round
+    for a, b in zip(r2.waypoints_ned[:-1], r2.waypoints_ned[1:]):
+        for t in np.linspace(0, 1, 200):
+            q = a + t * (b - a)
+            assert min(np.linalg.norm(q - mark), np.linalg.norm(q - other)) > 3.0 - 0.3   # a voxel's reach
