@@ -74,17 +74,21 @@ def _common_flight(p: argparse.ArgumentParser) -> None:
                         "bundled simulator gets the same (0: always block; default 2000; docs/BENCHMARKS.md)")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="offboard", description="Gyroscopic obstacle-avoiding offboard companion for PX4")
-    sub = ap.add_subparsers(dest="command", required=True)
-
-    f = sub.add_parser("fly", help="fly one mission to a goal, then hold or land")
+def _fly_arguments(f: argparse.ArgumentParser, mission: bool = False) -> None:
+    """`fly`'s arguments; `mission` (the PX4 mission's items give the start, waypoints and goal)
+    drops --scenario, --goal, --via, --start and needs --connect."""
     _common_flight(f)
-    f.add_argument("--scenario", help="a bundled scenario's name or a scenario file (map, vehicle, gains, start, "
-                                      "goal); flags override")
-    f.add_argument("--goal", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="goal, map frame")
-    f.add_argument("--start", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="start/climb point, map frame")
-    f.add_argument("--connect", help="autopilot URL (udpin://0.0.0.0:14540 ...); none: bundled simulator")
+    if not mission:
+        f.add_argument("--scenario", help="a bundled scenario's name or a scenario file (map, vehicle, gains, start, "
+                                          "goal); flags override")
+        f.add_argument("--goal", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="goal, map frame")
+        f.add_argument("--via", nargs=3, type=_float, action="append", metavar=("X", "Y", "Z"),
+                       help="a waypoint before the goal, map frame (repeat: flown in turn, each leg routed)")
+        f.add_argument("--start", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="start/climb point, map frame")
+    if mission:
+        f.add_argument("--connect", required=True, help="autopilot URL (udpin://0.0.0.0:14540 ...)")
+    else:
+        f.add_argument("--connect", help="autopilot URL (udpin://0.0.0.0:14540 ...); none: bundled simulator")
     f.add_argument("--lockstep", action="store_true", help="with --connect: the simulator runs lockstep")
     f.add_argument("--lockstep-tolerance-ms", type=_float,
                    help="accept a lockstep step ending this short of its stamp (default 0)")
@@ -108,6 +112,16 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--no-route", action="store_true",
                    help="fly the bare law straight at the goal (no global route; docs/ROUTE.md)")
 
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="offboard", description="Gyroscopic obstacle-avoiding offboard companion for PX4")
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    f = sub.add_parser("fly", help="fly one mission to a goal, then hold or land")
+    _fly_arguments(f)
+    mi = sub.add_parser("mission", help="fly the mission PX4 holds, each leg routed round the map (docs/ROUTE.md)")
+    _fly_arguments(mi, mission=True)
+
     d = sub.add_parser("daemon", help="long-running: takes goals over a local control socket")
     _common_flight(d)
     d.add_argument("--connect", required=True, help="autopilot URL")
@@ -115,14 +129,19 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--lockstep", action="store_true", help="the simulator runs lockstep")
     d.add_argument("--lockstep-tolerance-ms", type=_float, default=0.0, help="see `fly`")
     d.add_argument("--start", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="take-off point, map frame")
+    d.add_argument("--no-route", action="store_true", help="fly the bare law straight at each goal (no route)")
     d.add_argument("--view", type=_port, metavar="PORT",
                    help="serve the live 3D view on http://127.0.0.1:PORT/ (0: a free port, given in the ready line)")
 
-    for name, hlp in (("goto", "send a goal to the daemon"), ("hold", "ask the daemon to hold"),
+    for name, hlp in (("goto", "send a goal to the daemon"), ("path", "send waypoints to the daemon, flown in turn"),
+                      ("hold", "ask the daemon to hold"),
                       ("status", "print the daemon's status"), ("reload-map", "ask the daemon to reload its map")):
         c = sub.add_parser(name, help=hlp)
         if name == "goto":
             c.add_argument("goal", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="goal, map frame")
+        if name == "path":
+            c.add_argument("waypoints", nargs="+", type=_float, metavar="X Y Z",
+                           help="waypoints, map frame: X1 Y1 Z1 X2 Y2 Z2 ... (each leg routed)")
         c.add_argument("--control", help="daemon control socket (default: $OFFBOARD_CONTROL or the daemon's default)")
         c.add_argument("--timeout", type=_float, default=5.0)
 
@@ -145,6 +164,11 @@ def main(argv: list[str] | None = None) -> int:
         if a.command == "fly":
             from .mission.fly import run_fly
             return run_fly(a, _log_json if a.verbose else _quiet_log)
+        if a.command == "mission":
+            from .mission.px4mission import run_mission
+            for k in ("scenario", "goal", "via", "start"):
+                setattr(a, k, None)
+            return run_mission(a, _log_json if a.verbose else _quiet_log)
         if a.command == "view":
             from .viewer.command import run_view
             return run_view(a)

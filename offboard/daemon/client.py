@@ -1,4 +1,4 @@
-"""`offboard goto|hold|status|reload-map`: clients of the daemon's control socket."""
+"""`offboard goto|path|hold|status|reload-map`: clients of the daemon's control socket."""
 from __future__ import annotations
 
 import json
@@ -11,6 +11,12 @@ def run_client(a) -> int:
     addr = a.control or default_address()
     if a.command == "goto":
         req = {"cmd": "goto", "goal": list(a.goal)}
+    elif a.command == "path":
+        v = list(a.waypoints)
+        if len(v) % 3:
+            print("offboard path: error: waypoints come as X Y Z triples", file=sys.stderr)
+            return 2
+        req = {"cmd": "path", "waypoints": [v[k:k + 3] for k in range(0, len(v), 3)]}
     elif a.command == "reload-map":
         req = {"cmd": "reload_map"}
     else:

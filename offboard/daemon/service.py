@@ -16,7 +16,7 @@ from ..config import ConfigError, check_point_free, load_map
 from ..link import LinkError, open_link
 from ..mission.controller import Controller
 from ..mission.fly import criteria, margin_for_points, resolve_inputs, safety_margin
-from ..mission.runner import Mission, MissionConfig
+from ..mission.runner import LANDED_ON_GROUND, Mission, MissionConfig
 from .control import ControlError, ControlServer, default_address
 
 RECONNECT_S = 1.0
@@ -81,41 +81,103 @@ class Daemon:
             self.log("hold")
             return {"ok": True}
         if cmd == "goto":
-            return self.goto(req.get("goal"))
-        return {"ok": False, "error": f"unknown cmd {cmd!r} (goto, hold, status, reload_map)"}
+            return self.path([req.get("goal")], "goal")
+        if cmd == "path":
+            wps = req.get("waypoints")
+            if not isinstance(wps, list) or not wps:
+                return {"ok": False, "error": "path needs waypoints: a non-empty list of [x, y, z] (map frame)"}
+            return self.path(wps, "waypoints")
+        return {"ok": False, "error": f"unknown cmd {cmd!r} (goto, path, hold, status, reload_map)"}
 
-    def goto(self, goal) -> dict:
-        try:
-            goal_map = np.array(goal, float).reshape(3)
-        except (TypeError, ValueError):
-            return {"ok": False, "error": "goal must be [x, y, z] numbers (map frame)"}
-        if not np.all(np.isfinite(goal_map)):
-            return {"ok": False, "error": "goal must be finite"}
+    def path(self, points, field: str) -> dict:
+        """Fly to the points in turn (map frame), each leg routed (docs/ROUTE.md) unless --no-route;
+        refused, naming the point or the leg, when one is inside an obstacle or has no route."""
         m = self.inp.obstacle_map
-        try:
-            check_point_free(m, goal_map, m.path, "goal", margin=margin_for_points(self.a, self.inp.vehicle))
-        except ConfigError as exc:
-            return {"ok": False, "error": str(exc)}
+        goals = []
+        for k, goal in enumerate(points):
+            name = field if field == "goal" else f"{field}[{k}]"
+            try:
+                g = np.array(goal, float).reshape(3)
+            except (TypeError, ValueError):
+                return {"ok": False, "error": f"{name} must be [x, y, z] numbers (map frame)"}
+            if not np.all(np.isfinite(g)):
+                return {"ok": False, "error": f"{name} must be finite"}
+            try:
+                check_point_free(m, g, m.path, name, margin=margin_for_points(self.a, self.inp.vehicle))
+            except ConfigError as exc:
+                return {"ok": False, "error": str(exc)}
+            goals.append(m.from_map_frame(g))
         if self.link is None:
             return {"ok": False, "error": "no link to the autopilot (reconnecting)"}
-        goal_ned = m.from_map_frame(goal_map)
-        if self.mission is not None and not self.mission.done:
-            self.mission.set_goal(goal_ned)
+        legs, routes = [], []
+        if getattr(self.a, "no_route", False):
+            legs = [(g, None) for g in goals]
         else:
-            self.start_mission(goal_ned)
-        return {"ok": True, "goal": [float(x) for x in goal_map]}
+            frm = self._route_origin()
+            for k, g in enumerate(goals):
+                try:
+                    f = self._plan(frm, g)
+                except ValueError as exc:         # NoRouteError
+                    leg = "to the goal" if field == "goal" else f"to {field}[{k}]"
+                    return {"ok": False, "error": f"no route {leg}: {exc}"}
+                legs.append((g, f))
+                routes.append(f.route.as_dict(m.to_map_frame))
+                frm = g
+        if self.mission is not None and not self.mission.done:
+            self.mission.set_path(legs)
+        else:
+            self.start_mission(legs)
+        reply = {"ok": True, field: [[float(x) for x in m.to_map_frame(g)] for g in goals]}
+        if field == "goal":
+            reply["goal"] = reply["goal"][0]
+        if routes:
+            reply["routes"] = routes
+        return reply
 
-    def start_mission(self, goal_ned) -> None:
+    def _route_origin(self) -> np.ndarray:
+        """Where the next route starts: the vehicle, or above it (the take-off point) on the ground."""
+        s, m = self.link.state, self.inp.obstacle_map
+        on_ground = not s.armed or s.landed_state == LANDED_ON_GROUND
+        if self.mission is not None and not self.mission.done and not on_ground:
+            return np.array(s.p_ned, float)
+        if self.a.start:
+            return m.from_map_frame(np.array(self.a.start, float))
+        return np.array(s.p_ned, float) + (np.array([0.0, 0.0, -2.0]) if on_ground else 0.0)
+
+    def _plan(self, frm, goal):
+        from ..mission.fly import follower_for
+        from ..mission.routing import plan_for
+        if self.ctl is None:
+            self._make_controller()
+        route, _ = plan_for(self.inp.obstacle_map, safety_margin(self.a, self.inp.vehicle), frm, goal)
+        return follower_for(route, self.ctl, self.inp.gains)
+
+    def _make_controller(self) -> None:
+        a, inp = self.a, self.inp
+        self.ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust,
+                              margin_m=safety_margin(a, inp.vehicle))
+
+    def start_mission(self, legs) -> None:
         a, inp = self.a, self.inp
         if self.ctl is None:
-            self.ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust,
-                                  margin_m=safety_margin(a, inp.vehicle))
+            self._make_controller()
+        goal_ned = legs[0][0]
         start_ned = inp.obstacle_map.from_map_frame(np.array(a.start, float)) if a.start else None
         cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=a.lockstep,
                             hold_at_goal=True, lockstep_tolerance_ms=a.lockstep_tolerance_ms,
                             lockstep_resend_s=a.lockstep_resend_ms / 1000.0,
                             lockstep_spin_s=a.lockstep_spin_us * 1e-6, **criteria(a))
         self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, recorder=self.feed, log=self.log)
+        self.mission.follower = legs[0][1]
+        self.mission._legs = list(legs[1:])
+        if legs[0][1] is not None:
+            def replan(p_ned, avoid, _goal=goal_ned):
+                from ..mission.fly import follower_for
+                from ..mission.routing import plan_for
+                r, _ = plan_for(inp.obstacle_map, safety_margin(a, inp.vehicle), p_ned, self.mission.goal_ned,
+                                avoid=avoid)
+                return follower_for(r, self.ctl, inp.gains)
+            self.mission.replan = replan
         self.log("mission_start", goal=[round(float(x), 3) for x in inp.obstacle_map.to_map_frame(goal_ned)])
 
     def reload_map(self) -> dict:

@@ -44,6 +44,7 @@ class FlyInputs:
     t_max_s: float
     scene: str = ""          # the scenario's name, else the map file's stem (titles of figures)
     tolerance: tuple | None = None   # (position m, velocity m/s) a scenario file states, else None
+    via: list = ()                   # waypoints before the goal (map frame), flown in turn
 
 
 def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
@@ -72,7 +73,9 @@ def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
     if goal is None and need_goal:
         raise ConfigError("command line", "--goal", "a goal is required (--goal X Y Z or --scenario FILE)")
     start = np.array(a.start, float) if a.start else (sc.start_map if sc else m.start_map)
-    for name, p in (("--goal", goal), ("--start", start)):
+    via = [np.array(w, float) for w in (getattr(a, "waypoints", None) or getattr(a, "via", None) or [])]
+    labels = list(getattr(a, "waypoint_labels", None) or [f"--via {k}" for k in range(len(via))])
+    for name, p in (("--goal", goal), ("--start", start), *zip(labels, via)):
         if p is not None:
             if not np.all(np.isfinite(p)):
                 raise ConfigError("command line", name, f"{list(p)} is not a finite point")
@@ -80,7 +83,7 @@ def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
     t_max = a.t_max if getattr(a, "t_max", None) else (sc.fly.t_max_s if sc and sc.fly else 90.0)
     tol = (sc.position_tol_m, sc.velocity_tol_mps) if sc is not None and sc.tolerance_given else None
     return FlyInputs(map_path, m, vpath, vehicle, gpath, gains, start, goal, t_max,
-                     sc.name if sc else Path(map_path).stem, tol)
+                     sc.name if sc else Path(map_path).stem, tol, via)
 
 
 def signing_options(a) -> SigningOptions:
@@ -144,26 +147,37 @@ def run_fly(a, log) -> int:
     if not a.quiet:
         print(f"offboard fly: safety margin {margin:.2f} m ({how})", file=sys.stderr)
     _note_reduced_margins(inp, margin, (start_ned, goal_ned))
-    route, plan_s = None, None
+    via_ned = [inp.obstacle_map.from_map_frame(np.array(w, float)) for w in inp.via]
+    labels = list(getattr(a, "waypoint_labels", None) or [f"--via {k}" for k in range(len(via_ned))]) + ["the goal"]
+    points = [*via_ned, goal_ned]            # flown in turn; each leg routed
+    legs_routes, plan_s = [], 0.0
     if not getattr(a, "no_route", False) and start_ned is not None:
         from .routing import NoRouteError, plan_for
-        try:
-            hint = ("--clearance-margin M changes it" + (
-                f", or --estimator off (the margin is then the radius, {inp.vehicle.radius_m:g} m)"
-                if a.connect is None and bundled_estimator(a, inp.vehicle) != "off" else ""))
-            route, plan_s = plan_for(inp.obstacle_map, safety_margin(a, inp.vehicle), start_ned, goal_ned,
-                                     hint=hint)
-        except NoRouteError as exc:
-            print(f"offboard fly: error: no route: {exc}", file=sys.stderr)
-            if a.summary:
-                write_json_atomic(a.summary, {"outcome": Outcome.NO_ROUTE.value, "reason": str(exc),
-                                              "reached": False, "setpoints_sent": 0,
-                                              "exit_code": exit_code(Outcome.NO_ROUTE)}, sort_keys=True)
-            return exit_code(Outcome.NO_ROUTE)
+        hint = ("--clearance-margin M changes it" + (
+            f", or --estimator off (the margin is then the radius, {inp.vehicle.radius_m:g} m)"
+            if a.connect is None and bundled_estimator(a, inp.vehicle) != "off" else ""))
+        frm = start_ned
+        for k, p in enumerate(points):
+            try:
+                r, dt = plan_for(inp.obstacle_map, safety_margin(a, inp.vehicle), frm, p, hint=hint)
+            except NoRouteError as exc:
+                leg = f" to {labels[k]}" if len(points) > 1 else ""
+                print(f"offboard fly: error: no route{leg}: {exc}", file=sys.stderr)
+                if a.summary:
+                    write_json_atomic(a.summary, {"outcome": Outcome.NO_ROUTE.value, "reason": f"no route{leg}: {exc}",
+                                                  "reached": False, "setpoints_sent": 0,
+                                                  "exit_code": exit_code(Outcome.NO_ROUTE)}, sort_keys=True)
+                return exit_code(Outcome.NO_ROUTE)
+            legs_routes.append(r)
+            plan_s += dt
+            frm = p
         if not a.quiet:
-            print(f"offboard fly: route: {len(route.waypoints_ned)} waypoints, {route.length_m:.1f} m, "
-                  f"clear of the grown surfaces by {route.min_clear_m:.2f} m, planned in {plan_s:.2f} s "
-                  f"on a {route.resolution_m:g} m grid", file=sys.stderr)
+            n_wp = sum(len(r.waypoints_ned) for r in legs_routes)
+            print(f"offboard fly: route: {len(legs_routes)} leg(s), {n_wp} waypoints, "
+                  f"{sum(r.length_m for r in legs_routes):.1f} m, clear of the grown surfaces by "
+                  f"{min(r.min_clear_m for r in legs_routes):.2f} m, planned in {plan_s:.2f} s on a "
+                  f"{legs_routes[0].resolution_m:g} m grid", file=sys.stderr)
+    route = legs_routes[-1] if legs_routes else None
     bundled = a.connect is None
     lockstep = (not a.realtime) if bundled else a.lockstep
     if a.backend == "mavsdk" and lockstep:
@@ -206,8 +220,10 @@ def run_fly(a, log) -> int:
         mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
         mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle),
                                            estimated=not bundled or bundled_estimator(a, inp.vehicle) != "off")
+        followers = [follower_for(r, ctl, inp.gains) for r in legs_routes] or [None] * len(points)
+        if len(points) > 1 or followers[0] is not None:
+            mission.set_path(list(zip(points, followers)))
         if route is not None:
-            mission.follower = follower_for(route, ctl, inp.gains)
 
             def replan(p_ned, avoid, _m=inp.obstacle_map, _margin=safety_margin(a, inp.vehicle)):
                 from .routing import plan_for
@@ -225,10 +241,17 @@ def run_fly(a, log) -> int:
         summary = _summary(report, inp, a, lockstep, wall, link)
         summary["certificate"] = mission.certificate.summary()
         if route is not None:
-            summary["route"] = dict(route.as_dict(inp.obstacle_map.to_map_frame), plan_s=round(plan_s, 3),
-                                    switches=mission.follower.switches)
-            if mission.follower.route is not route:     # replanned after a stall: the route flown last
-                summary["route_flown"] = mission.follower.route.as_dict(inp.obstacle_map.to_map_frame)
+            to_map = inp.obstacle_map.to_map_frame
+            whole = legs_routes[0].as_dict(to_map)
+            for r in legs_routes[1:]:                  # the legs' routes joined into one polyline
+                d = r.as_dict(to_map)
+                whole["waypoints"] += d["waypoints"][1:]
+                whole["length_m"] = round(whole["length_m"] + d["length_m"], 3)
+                whole["min_clear_m"] = min(whole["min_clear_m"], d["min_clear_m"])
+            summary["route"] = dict(whole, plan_s=round(plan_s, 3), legs=len(legs_routes),
+                                    switches=mission.follower.switches if mission.follower else None)
+            if mission.follower is not None and mission.follower.route not in legs_routes:
+                summary["route_flown"] = mission.follower.route.as_dict(to_map)   # replanned after a stall
         summary["stalls"], summary["replans"] = report.stalls, report.replans
         sp = getattr(mission.clock, "spinner", None)
         if sp is not None:      # lockstep's waits: spun (a core was free) or blocked at once

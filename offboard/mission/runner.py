@@ -131,6 +131,7 @@ class Mission:
         self.replan = None             # optional callable(p_ned, avoid) -> RouteFollower (raises NoRouteError)
         self.progress = ProgressMonitor()
         self._avoid: list = []         # (centre NED, radius) regions marked after stalls
+        self._legs: list = []          # the daemon's `path`: the waypoints after the current one
         self._t0 = None                # clock time of the first tick: mission time starts there
         self._cert_target = None       # the goal the certificate's V window is about
         self._t_route = -1e9
@@ -191,9 +192,20 @@ class Mission:
     def done(self) -> bool:
         return self.phase == DONE
 
-    def set_goal(self, goal_ned) -> None:
-        """New goal (daemon). In flight it replaces the current one at the next tick."""
+    def set_path(self, legs) -> None:
+        """Waypoints (daemon `path`): [(goal_ned, follower or None), ...]; each is flown in turn
+        (an intermediate one counts once within the goal tolerance, at any speed), the last as a goal."""
+        legs = list(legs)
+        self._legs = legs[1:]
+        self.set_goal(legs[0][0], legs[0][1])
+
+    def set_goal(self, goal_ned, follower=None) -> None:
+        """New goal (daemon). In flight it replaces the current one at the next tick; `follower`:
+        its route (none: the bare law, or the route planned when the flight starts)."""
         self.goal_ned = np.asarray(goal_ned, float)
+        self.follower = follower
+        self.progress.reset()
+        self._t_route = -1e9
         s = self.link.state
         self._fit_margin([s.p_ned if s.has_position else None, self.goal_ned,
                           self.target_ned if self.phase == CLIMB else None])
@@ -389,6 +401,14 @@ class Mission:
                 self._t_fly = self.clock.now()
             self.target_ned = self._subgoal(s)
             if self._stalled(s):
+                return
+            if self._legs and _dist(s.p_ned, self.goal_ned) < cfg.pos_tol_m:
+                goal, follower = self._legs.pop(0)
+                self.log("waypoint", reached=[round(float(x), 3) for x in self.map.to_map_frame(self.goal_ned)],
+                         left=len(self._legs), t_mission=round(self.mission_t(), 3))
+                self.goal_ned, self.follower, self._t_route = np.asarray(goal, float), follower, -1e9
+                self.progress.reset()
+                self._held_since = None
                 return
             if self._held(s, self.goal_ned, cfg.pos_tol_m, cfg.vel_tol_mps) >= cfg.dwell_s:
                 self.report.reached = True
@@ -604,4 +624,4 @@ class Mission:
                                     thrust_saturated=not (mp.thrust_min + 1e-9 < sp.thrust < mp.thrust_max - 1e-9))
         if self.recorder is not None and s.has_position:
             self.recorder.add(self.mission_t(), s.p_ned, s.v_ned, self.ctl.u_n, V1, Vdot1, clearance,
-                              sp, True, self.phase, s.mode, yaw, f_hat, s.q_wxyz)
+                              sp, True, self.phase, s.mode, yaw, f_hat, s.q_wxyz, self.target_ned)

@@ -230,6 +230,9 @@ def build_payload(log: FlightLog, m, scene: Scene, max_samples: int = DEFAULT_MA
             s[k] = _sig(log.num[k][idx], 3)
     a = arrow_full[idx]
     s.update({"fx": _delta(a[:, 0], 0.001), "fy": _delta(a[:, 1], 0.001), "fz": _delta(a[:, 2], 0.001)})
+    if log.has("gx", "gy", "gz") and np.isfinite(log.num["gx"][idx]).any():   # the law's goal (a route's subgoal)
+        for k in ("gx", "gy", "gz"):
+            s[k] = _sig(np.where(np.isfinite(log.num[k][idx]), log.num[k][idx], np.nan), 5)
     cats, band_runs = {}, {}
     for k in ("phase", "mode"):
         if k in log.text:
@@ -251,6 +254,8 @@ def build_payload(log: FlightLog, m, scene: Scene, max_samples: int = DEFAULT_MA
             "box": [_dec(lo, 2), _dec(hi, 2)],
             "arrow_len": round(float(max(0.5, 0.06 * np.linalg.norm(hi - lo))), 2),
             "notes": scene.notes + mesh_notes,
+            "routes": [{"name": name, "points": [_dec(q) for q in pts]} for name, pts in scene.routes],
+            "stalls": [_dec(q) for q in scene.stalls],
         },
         "obstacles": meshes,
         "series": s,

@@ -87,6 +87,17 @@
                line: { width: 6, color: c.color, colorscale: c.colorscale, cmin: c.cmin, cmax: c.cmax, showscale: true,
                        colorbar: { title: { text: c.title }, len: 0.5, x: 1.0, thickness: 14 } },
                hovertemplate: "t %{customdata:.2f} s<br>%{x:.2f}, %{y:.2f}, %{z:.2f}<extra>trajectory</extra>" });
+    (M.routes || []).forEach((r, k) => {
+      out.push({ type: "scatter3d", mode: "lines+markers", name: r.name, x: r.points.map((q) => q[0]),
+                 y: r.points.map((q) => q[1]), z: r.points.map((q) => q[2]),
+                 line: { width: 3, color: k ? "#9467bd" : "#17becf", dash: "dash" }, marker: { size: 3 },
+                 hovertemplate: r.name + "<br>%{x:.2f}, %{y:.2f}, %{z:.2f}<extra></extra>" });
+    });
+    (M.stalls || []).forEach((q, k) => out.push(pointTrace("stall " + (k + 1), q, "#e377c2", "x", 8)));
+    if (S.gx) {
+      TR.subgoal = out.length;
+      out.push(pointTrace("the law's goal (subgoal)", null, "#17becf", "circle-open", 6));
+    }
     TR.start = out.length; out.push(pointTrace("start", M.start, "#111111", "square", 5));
     TR.goal = out.length; out.push(pointTrace("goal", M.goal, "#d62728", "diamond", 7));
     const ir = M.t_reached != null && n() ? nearest(M.t_reached) : -1;
@@ -221,6 +232,10 @@
     const p = cg.p || [null, null, null];
     Plotly.restyle(g3, { x: [cg.p ? [p[0]] : [], cg.x], y: [cg.p ? [p[1]] : [], cg.y], z: [cg.p ? [p[2]] : [], cg.z] },
                    [TR.vehicle, TR.arrow]);
+    if (TR.subgoal !== undefined) {
+      const g = [S.gx[st.idx], S.gy[st.idx], S.gz[st.idx]], ok = g.every(finite);
+      Plotly.restyle(g3, { x: [ok ? [g[0]] : []], y: [ok ? [g[1]] : []], z: [ok ? [g[2]] : []] }, [TR.subgoal]);
+    }
     const t = n() ? S.t[st.idx] : 0;
     Plotly.relayout(g2, { "shapes[0].x0": t, "shapes[0].x1": t });
     readout();

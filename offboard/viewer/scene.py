@@ -29,6 +29,8 @@ class Scene:
     outcome: str                      # one short phrase for titles
     summary_path: str | None
     notes: list[str] = field(default_factory=list)
+    routes: list = field(default_factory=list)     # [(name, (n, 3) map-frame waypoints)]: planned, flown
+    stalls: list = field(default_factory=list)     # map-frame points where the flight stalled
 
     def title(self, min_clearance: float | None) -> str:
         parts = [self.name, self.vehicle_name or "vehicle unknown", self.outcome]
@@ -144,8 +146,12 @@ def resolve_scene(log: FlightLog, obstacle_map, summary: dict | None, frame_flag
             t_reached = float(base + ttg)
         else:
             notes.append(f"time_to_goal {ttg:g} s falls outside the log")
+    routes = [(label, np.asarray(s[k]["waypoints"], float)) for k, label in (("route", "route"),
+                                                                             ("route_flown", "route after replanning"))
+              if isinstance(s.get(k), dict) and s[k].get("waypoints")]
+    stalls = [np.asarray(x["at_map"], float) for x in (s.get("stalls") or []) if x.get("at_map")]
     return Scene(name, frame, vehicle, vname, goal, start, reached, t_reached, ttg, outcome,
-                 s.get("_path"), notes)
+                 s.get("_path"), notes, routes, stalls)
 
 
 def map_from_summary(summary: dict | None):

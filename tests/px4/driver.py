@@ -27,7 +27,30 @@ from .rig import Gcs, Relay, Truth, free_udp_port, mavlink
 from .scenes import headon_around_home, scene_around_home
 
 ACTION_AFTER_FLY_S = 8.0      # takeover / kill / stale: this long after the companion enters `fly`
-OBSERVE_AFTER_S = {"forest": 6.0, "hover": 3.0, "takeover": 8.0, "kill": 14.0, "stale": 10.0}
+OBSERVE_AFTER_S = {"forest": 6.0, "hover": 3.0, "takeover": 8.0, "kill": 14.0, "stale": 10.0, "mission": 12.0}
+MISSION_VIA = {   # from the start, (east, north) m: room 1, its door, room 2, the other door, room 3
+    "rooms_doors": [(3.0, 0.0), (6.0, 3.5), (11.0, 0.0), (16.0, -3.5), (19.0, -2.0)],
+}
+
+
+def mission_items(start, goal, origin, home, scene: str) -> tuple[list, list]:
+    """A mission as QGroundControl writes it (relative altitudes): take-off to the start's
+    height, five waypoints through the scene, land at the goal. Returns (items, the waypoints and
+    the landing point in local NED)."""
+    from offboard.frames import ned_to_geodetic
+    lat0, lon0, alt0 = origin
+    h = float(home[2] - start[2])                       # the start's height above home
+    s = [float(v) for v in start]
+    wps = [[s[0] + dn, s[1] + de, s[2]] for de, dn in MISSION_VIA[scene]]
+    wps.append([float(goal[0]), float(goal[1]), s[2]])
+    items = [(mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, float("nan"),
+              0, 0, h)]
+    for k, p in enumerate(wps):
+        lat, lon, _ = ned_to_geodetic(p, lat0, lon0, alt0)
+        cmd = mavlink.MAV_CMD_NAV_LAND if k == len(wps) - 1 else mavlink.MAV_CMD_NAV_WAYPOINT
+        items.append((mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, cmd, 0, 0, 0, float("nan"),
+                      int(round(lat * 1e7)), int(round(lon * 1e7)), 0.0 if cmd == mavlink.MAV_CMD_NAV_LAND else h))
+    return items, wps
 
 
 def _write_json(path: Path, doc) -> None:
@@ -37,11 +60,11 @@ def _write_json(path: Path, doc) -> None:
 class Companion:
     """`offboard fly` as a subprocess; its JSON event lines (stderr) are kept with receive times."""
 
-    def __init__(self, args: list[str], out: Path):
+    def __init__(self, args: list[str], out: Path, command: str = "fly"):
         self.events: list[dict] = []
         self.out = out
         self.stderr_file = open(out / "companion_stderr.log", "w")
-        self.proc = subprocess.Popen([sys.executable, "-m", "offboard", "fly", *args],
+        self.proc = subprocess.Popen([sys.executable, "-m", "offboard", command, *args],
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
@@ -104,7 +127,8 @@ def _takeoff_and_hold(gcs: Gcs, height_m: float, hold_s: float) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="tests.px4.driver")
-    ap.add_argument("--case", required=True, choices=("forest", "takeover", "kill", "stale", "hover", "px4hold"))
+    ap.add_argument("--case", required=True,
+                    choices=("forest", "takeover", "kill", "stale", "hover", "px4hold", "mission"))
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--scene", default="forest",
                     help="forest (seeded, forests.py), headon (a trunk on a seeded straight line) or a bundled "
@@ -147,17 +171,23 @@ def main(argv=None) -> int:
         map_path = out / "map.yaml"
         map_path.write_text(yaml.safe_dump(doc, sort_keys=False))
         meta.update(start_ned=start, goal_ned=goal)
+        if a.case == "mission":         # a GCS uploads a mission through the scene; the companion flies it
+            items, wps = mission_items(start, goal, gcs.origin, home, a.scene)
+            meta.update(mission_waypoints_ned=wps, mission_ack=gcs.upload_mission(items))
+            meta["goal_ned"] = wps[-1]
         port = free_udp_port()
         relay = Relay(port)
         relay.start()
         args = ["--connect", f"udpin://127.0.0.1:{port}", "--backend", a.backend, "--map", str(map_path),
-                "--start", *map(str, start), "--goal", *map(str, goal), "--verbose", "--quiet",
+                "--verbose", "--quiet",
                 "--summary", str(out / "companion_summary.json"), "--log", str(out / "companion_log.csv")]
+        if a.case != "mission":
+            args += ["--start", *map(str, start), "--goal", *map(str, goal)]
         if a.case == "hover":
             args += ["--loiter-s", str(a.hover_s)]
         args += a.extra.split()
         meta["companion_args"] = args
-        companion = Companion(args, out)
+        companion = Companion(args, out, "mission" if a.case == "mission" else "fly")
         fly = companion.wait_for("phase", 60.0, phase="fly")
         meta["t_fly"] = fly["t_rx"] if fly else None
         if a.case in ("takeover", "kill", "stale") and fly is not None:

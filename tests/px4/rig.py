@@ -98,6 +98,9 @@ class Gcs(_Listener):
         self.statustext: list[tuple[float, str]] = []
         self.px4_sysid = self.px4_compid = None
         self._next_hb = 0.0
+        self.mission_items: list[tuple] = []                 # what upload_mission serves, MISSION_ITEM_INT fields
+        self.mission_requests: list[int] = []
+        self.mission_ack: int | None = None
 
     @property
     def mode(self) -> str | None:
@@ -135,6 +138,15 @@ class Gcs(_Listener):
             self.events.append((t_wall, 410))
         elif kind == "EVENT":
             self.events.append((t_wall, int(msg.id)))
+        elif kind in ("MISSION_REQUEST_INT", "MISSION_REQUEST") and msg.mission_type == 0:
+            seq = int(msg.seq)
+            self.mission_requests.append(seq)
+            if 0 <= seq < len(self.mission_items):
+                frame, command, p1, p2, p3, p4, x, y, z = self.mission_items[seq]
+                self.conn.mav.mission_item_int_send(msg.get_srcSystem(), msg.get_srcComponent(), seq, frame, command,
+                                                    int(seq == 0), 1, p1, p2, p3, p4, x, y, z, 0)
+        elif kind == "MISSION_ACK" and msg.mission_type == 0:
+            self.mission_ack = int(msg.type)
 
     def command(self, command: int, *params: float) -> None:
         p = [float(x) for x in params] + [0.0] * (7 - len(params))
@@ -144,6 +156,21 @@ class Gcs(_Listener):
     def set_mode_hold(self) -> None:
         """DO_SET_MODE AUTO.LOITER (PX4 Hold), as a pilot on the GCS link would."""
         self.command(mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 4, 3)
+
+    def upload_mission(self, items: list[tuple], timeout_s: float = 15.0) -> int | None:
+        """Upload a mission as QGroundControl does (MISSION_COUNT, then each item as PX4 asks for
+        it, until its MISSION_ACK): items are (frame, command, p1..p4, x, y, z) of MISSION_ITEM_INT.
+        Returns the ACK's type (MAV_MISSION_ACCEPTED 0), None without one."""
+        with self.lock:
+            self.mission_items, self.mission_requests, self.mission_ack = list(items), [], None
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            with self.lock:
+                if not self.mission_requests:
+                    self.conn.mav.mission_count_send(self.px4_sysid or 1, self.px4_compid or 1, len(items), 0, 0)
+            if self.wait(lambda g: g.mission_ack is not None, 1.0):
+                return self.mission_ack
+        return None
 
     def request_origin(self) -> None:
         self.command(mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_GPS_GLOBAL_ORIGIN)
