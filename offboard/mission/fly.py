@@ -215,7 +215,9 @@ def run_fly(a, log) -> int:
                             t_max_s=inp.t_max_s, land=a.land, loiter_s=a.loiter_s,
                             lockstep_tolerance_ms=_lockstep_tolerance_ms(a, sim),
                             lockstep_resend_s=a.lockstep_resend_ms / 1000.0,
-                            lockstep_spin_s=a.lockstep_spin_us * 1e-6, **criteria(a, inp.tolerance))
+                            lockstep_spin_s=a.lockstep_spin_us * 1e-6,
+                            **criteria(a, _tolerance(a, inp, estimated=not bundled or
+                                                     bundled_estimator(a, inp.vehicle) != "off")))
         rec = Recorder(frame) if (a.log or a.plot) else None
         mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
         mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle),
@@ -327,6 +329,24 @@ def margin_parts(a, vehicle) -> tuple[float, str]:
 def safety_margin(a, vehicle) -> float:
     """Obstacles grow by this (margin_parts)."""
     return margin_parts(a, vehicle)[0]
+
+
+# The goal tolerance an estimated state can meet: hovering on PX4 the estimate's distance to the
+# point has p99 0.39 m and the blended speed p99 0.50 m/s (docs/COMPANION.md, "Goal and climb criteria").
+ESTIMATE_TOL = (0.5, 0.5)
+
+
+def _tolerance(a, inp, estimated: bool):
+    """A scenario's stated tolerance, no tighter than an estimated state can meet (said once)."""
+    tol = inp.tolerance
+    if tol is None or not estimated:
+        return tol
+    wide = (max(tol[0], ESTIMATE_TOL[0]), max(tol[1], ESTIMATE_TOL[1]))
+    if wide != tuple(tol) and not getattr(a, "quiet", False):
+        print(f"offboard fly: note: the scenario's goal tolerance {tol[0]:g} m / {tol[1]:g} m/s is tighter than an "
+              f"estimated state holds still; using {wide[0]:g} m / {wide[1]:g} m/s (--pos-tol/--vel-tol set it)",
+              file=sys.stderr)
+    return wide
 
 
 def criteria(a, tolerance=None) -> dict:

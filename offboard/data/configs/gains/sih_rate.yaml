@@ -25,4 +25,4 @@ yaw_rate_max_radps: 0.5  # rad/s. Heading corrections never take the roll/pitch 
 velocity_blend_radps: 2.0  # rad/s. Velocity from PX4's position estimate below 0.3 Hz: EKF2's slow velocity bias (0.35 m/s rms east) cut to 0.17
 route_v_max_mps: 2.0     # m/s. The law's cruise with the goal far (kp L / kv)
 route_speed_per_m: 3.0   # 1/s. Route speed limit 0.3 + 3 s m/s, s the route's clearance to the grown surfaces ahead (docs/ENVELOPE.md): 2 /s flew 34 real-PX4 flights unsaturated but 14 % slower through the CI forests; 3 keeps the largest rate sent at 2.3 rad/s of 3.84 in every envelope scene
-route_v_min_mps: 0.3     # m/s
+route_v_min_mps: 0.05    # m/s. Not 0.3: at 0.3 the speed limit kept 0.4 m/s 0.04 m from a grown wall at a gap's edge on real PX4 (v/s = 10 /s, 37 saturated ticks); the limit must go to zero with the distance

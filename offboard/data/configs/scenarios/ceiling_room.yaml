@@ -1,9 +1,9 @@
-# Across a room under a 2.6 m ceiling (issue 17). ENU.
+# Across a room under a 3 m ceiling (the grown ceiling 0.75 m above the flight) (issue 17). ENU.
 version: 1
 name: ceiling_room
 map: ../maps/ceiling_room.yaml
-start: [-4.0, -4.0, 1.2]
-goal: [4.0, 4.0, 1.2]
+start: [-4.0, -4.0, 1.5]
+goal: [4.0, 4.0, 1.5]
 fly:
   vehicle: ../vehicles/px4_sih_quadx.yaml
   gains: ../gains/sih_rate.yaml
