@@ -11,12 +11,19 @@ range pinned in pyproject.toml (what the suite runs):
   datagram never spoils the next one).
 - signing: outgoing through pymavlink's signer; incoming checked by mavlink_px4.signing's
   Verifier (hash first) in place of pymavlink's `check_signature`.
+- serial: bytes parsed as a stream by pymavlink's robust parser; what it rejects (BAD_DATA) is
+  counted by kind (`line_errors`: CRC failures, bytes skipped to find the next frame, unknown ids);
+  frames are written without blocking, whole or not at all (`_SerialWriter`: a frame that would
+  not fit the port's output queue bound is dropped and counted, as PX4 does on its own ports).
 """
 from __future__ import annotations
 
 import errno
+import fcntl
 import os
 import socket
+import struct
+import termios
 import time
 import types
 
@@ -43,13 +50,37 @@ def _reset(mav) -> None:
     mav.have_prefix_error = False
 
 
-def _parse(mav, data: bytes) -> list:
+def bad_data_kind(msg) -> str:
+    """What a BAD_DATA from pymavlink's robust parser means: 'crc' (a frame whose checksum, header
+    or length was wrong: damaged on the line), 'resync' (bytes skipped to the next start marker),
+    'unknown_id' (a whole frame of a message this dialect lacks), 'other'."""
+    reason = str(getattr(msg, "reason", ""))
+    if reason.startswith("Bad prefix"):
+        return "resync"
+    if "unknown MAVLink message ID" in reason:
+        return "unknown_id"
+    if "CRC" in reason or "incompat_flags" in reason or "length" in reason or "unpack" in reason.lower():
+        return "crc"
+    return "other"
+
+
+def _parse(mav, data: bytes, counts: dict | None = None) -> list:
     _reset(mav)
     try:
         msgs = mav.parse_buffer(data) or []
     except Exception:            # pymavlink raises on some malformed input even when robust
+        if counts is not None:
+            counts["crc"] = counts.get("crc", 0) + 1
         return []
-    return [m for m in msgs if m.get_type() != "BAD_DATA"]
+    out = []
+    for m in msgs:
+        if m.get_type() == "BAD_DATA":
+            if counts is not None:
+                k = bad_data_kind(m)
+                counts[k] = counts.get(k, 0) + 1
+        else:
+            out.append(m)
+    return out
 
 
 def robust(mav):
@@ -118,11 +149,47 @@ class _PeerWriter:
             pass                         # as mavudp.write: a send error is not the caller's
 
 
+class _SerialWriter:
+    """Frames to a serial port without ever blocking the caller: a frame is written whole if the
+    port's output queue (TIOCOUTQ) stays within `limit` bytes with it, else dropped and counted
+    (the queue is the line's latency: at 57600 baud 4 KB is 0.7 s of setpoints)."""
+
+    def __init__(self, fd: int, limit: int):
+        self.fd, self.limit = fd, int(limit)
+        self.dropped_frames = self.dropped_bytes = 0
+        self._pending = b""
+        os.set_blocking(fd, False)
+
+    def queued(self) -> int:
+        try:
+            return struct.unpack("i", fcntl.ioctl(self.fd, termios.TIOCOUTQ, b"\0\0\0\0"))[0] + len(self._pending)
+        except OSError:
+            return len(self._pending)
+
+    def write(self, buf) -> None:
+        buf = bytes(buf)
+        if self.queued() + len(buf) > self.limit:
+            self.dropped_frames += 1
+            self.dropped_bytes += len(buf)
+            return
+        data = self._pending + buf
+        try:
+            n = os.write(self.fd, data)
+        except BlockingIOError:
+            n = 0
+        except OSError:
+            self.dropped_frames += 1
+            self.dropped_bytes += len(buf)
+            self._pending = b""
+            return
+        self._pending = data[n:]        # a partial write finishes before the next frame
+
+
 class Connection:
     """A mavutil connection (udpin/udpout/tcp/serial device string) speaking this dialect."""
 
     def __init__(self, device: str, *, baud: int = 57600, source_system: int = 255,
-                 source_component: int = 0):
+                 source_component: int = 0, serial_queue_s: float = 0.05):
         self.conn = mavutil.mavlink_connection(device, baud=baud, source_system=source_system,
                                                source_component=source_component, autoreconnect=False,
                                                dialect="common")
@@ -135,6 +202,12 @@ class Connection:
         self.last_addr = None
         self.dropped = 0                    # datagrams from other addresses after the lock
         self.verifier: signing.Verifier | None = None
+        self.line_errors: dict[str, int] = {}   # BAD_DATA by bad_data_kind
+        self.serial_writer: _SerialWriter | None = None
+        if isinstance(c, mavutil.mavserial) and c.fd is not None:
+            # the queue bound: serial_queue_s of line time (10 bits a byte), at least two frames
+            self.serial_writer = _SerialWriter(c.fd, max(600, int(serial_queue_s * int(baud) / 10)))
+            self.mav.file = self.serial_writer
 
     # -- socket ----------------------------------------------------------------------------------
     def fileno(self) -> int:
@@ -164,7 +237,11 @@ class Connection:
             m = self.conn.recv_msg()
             if m is None:
                 return None
-            return [] if m.get_type() == "BAD_DATA" else [m]
+            if m.get_type() == "BAD_DATA":
+                k = bad_data_kind(m)
+                self.line_errors[k] = self.line_errors.get(k, 0) + 1
+                return []
+            return [m]
         try:
             data, addr = self._sock.recvfrom(UDP_MAX)
         except (BlockingIOError, InterruptedError):
@@ -178,7 +255,7 @@ class Connection:
             return []
         if addr != self.last_addr:
             self._new_peer(addr)
-        return _parse(self.mav, data)
+        return _parse(self.mav, data, self.line_errors)
 
     def _new_peer(self, addr) -> None:
         """mavutil's own bookkeeping of whom to send to (udpin: every sender; broadcast: the last)."""
@@ -210,3 +287,7 @@ class Connection:
 
     def signing_counts(self) -> dict:
         return signing_counts(self.mav)
+
+    def byte_counts(self) -> tuple[int, int]:
+        """(bytes received, bytes sent) through pymavlink's codec."""
+        return int(self.mav.total_bytes_received), int(self.mav.total_bytes_sent)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import select
+import struct
 import time
 from dataclasses import dataclass
 
@@ -21,7 +22,7 @@ from mavlink_px4 import (
 )
 
 from .. import frames, px4  # noqa: E402
-from . import filters  # noqa: E402
+from . import budget as link_budget, filters  # noqa: E402
 from .events import HIDDEN_LEVELS, STATUSTEXT_SEVERITY, EventSequence, LinkEvent  # noqa: E402
 from .state import VehicleState  # noqa: E402
 from .url import LinkError, parse_url  # noqa: E402
@@ -31,7 +32,8 @@ mavlink = mavlink_px4.mavlink      # pymavlink common + the events protocol (EVE
 # Telemetry the law needs, and the rates asked for (Hz); PX4 may deliver less (v1.16 SIH: ODOMETRY
 # ~120 Hz for 250). The state comes from ODOMETRY (one coherent sample); a vehicle that does not
 # send it within FALLBACK_S of the request (or refuses it) gets the fallback pair asked instead.
-STATE_HZ = 250.0
+# On a serial line the rates are those that fit it (budget.py), and the pair may be asked first.
+STATE_HZ = link_budget.STATE_HZ
 DEFAULT_STREAMS_HZ = {
     mavlink.MAVLINK_MSG_ID_ODOMETRY: STATE_HZ,
     mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 5.0,
@@ -42,6 +44,65 @@ ODOMETRY_FRESH_S = 0.3      # while ODOMETRY is this recent, LOCAL_POSITION_NED/
 _NOT_AUTOPILOTS = {mavlink.MAV_TYPE_GCS, mavlink.MAV_TYPE_ONBOARD_CONTROLLER}
 TYPE_MASK_BODY_RATES = mavlink.ATTITUDE_TARGET_TYPEMASK_ATTITUDE_IGNORE   # 128
 COMPANION_LINK_ID = 3            # MAVLink 2 signing link id of the companion's stream
+TIMESYNC_PERIOD_S = 1.0          # the companion's TIMESYNC requests (the first few faster)
+TIMESYNC_KEEP = 16               # the offset is the lowest-round-trip sample of the last 16
+_INT_PARAM_TYPES = {mavlink.MAV_PARAM_TYPE_UINT8: "<B", mavlink.MAV_PARAM_TYPE_INT8: "<b",
+                    mavlink.MAV_PARAM_TYPE_UINT16: "<H", mavlink.MAV_PARAM_TYPE_INT16: "<h",
+                    mavlink.MAV_PARAM_TYPE_UINT32: "<I", mavlink.MAV_PARAM_TYPE_INT32: "<i"}
+
+
+def decode_param(value: float, param_type: int) -> float | int:
+    """PARAM_VALUE.param_value as PX4 sends it: integer types bytewise in the float's 4 bytes
+    (MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE), REAL32 as the float."""
+    fmt = _INT_PARAM_TYPES.get(int(param_type))
+    if fmt is None:
+        return float(value)
+    return int(struct.unpack(fmt, struct.pack("<f", float(value))[:struct.calcsize(fmt)])[0])
+
+
+class TimeSync:
+    """TIMESYNC (MAVLink's time synchronisation) with the autopilot on the companion's monotonic
+    clock (ns). Our requests (tc1 = 0, ts1 = our time) come back with tc1 = PX4's time: offset =
+    tc1 - (ts1 + t_rx) / 2, PX4 minus ours, from the sample with the lowest round trip among the
+    last TIMESYNC_KEEP (the one least skewed by queueing). PX4's own requests are answered with our
+    time, so PX4 estimates the same offset itself (its ULog's timesync_status)."""
+
+    def __init__(self):
+        self.samples: list[tuple[int, int, int]] = []    # (t_rx_ns, rtt_ns, offset_ns)
+        self.answered = 0
+        self.sent = 0
+        self._next = 0.0
+
+    def due(self, now_s: float) -> bool:
+        if now_s < self._next:
+            return False
+        self._next = now_s + (0.2 if self.sent < 5 else TIMESYNC_PERIOD_S)
+        self.sent += 1
+        return True
+
+    def on_reply(self, tc1: int, ts1: int, t_rx_ns: int) -> None:
+        rtt = t_rx_ns - ts1
+        if rtt < 0 or rtt > 5_000_000_000:
+            return
+        self.samples.append((t_rx_ns, rtt, int(tc1 - (ts1 + t_rx_ns) // 2)))
+        del self.samples[:-TIMESYNC_KEEP]
+
+    def best(self):
+        return min(self.samples, key=lambda s: s[1]) if self.samples else None
+
+    def offset_ns(self) -> int | None:
+        b = self.best()
+        return None if b is None else b[2]
+
+    def summary(self) -> dict | None:
+        b = self.best()
+        if b is None:
+            return {"samples": 0, "requests_sent": self.sent, "px4_requests_answered": self.answered}
+        rtts = sorted(s[1] for s in self.samples)
+        return {"offset_ns": b[2], "rtt_ms": round(b[1] / 1e6, 3), "rtt_median_ms": round(rtts[len(rtts) // 2] / 1e6, 3),
+                "samples": len(self.samples), "requests_sent": self.sent, "px4_requests_answered": self.answered,
+                "clock": "companion CLOCK_MONOTONIC ns; PX4 time = companion + offset_ns (PX4's boot time, "
+                         "the ULog's timestamps x 1000)"}
 
 
 @dataclass(frozen=True)
@@ -78,15 +139,26 @@ class MavlinkLink:
         self._t_odometry = -1e9
         self._fallback_at: float | None = None   # wall time to ask for the fallback pair
         self._state_hz = STATE_HZ
+        self.budget = link_budget.for_link(self.url.baud or None)   # what the line has room for
+        self.rx_counts: dict[str, int] = {}      # messages of the target by type, since open
+        self.streams_asked: dict[str, float] = {}
+        self.params: dict[str, tuple[float | int, int]] = {}   # PARAM_VALUE heard: name -> (value, type)
+        self.timesync = TimeSync()
+        self.id_clash: tuple[int, int] | None = None     # another node heard with our sysid/compid
+        self.rc_healthy: bool | None = None     # SYS_STATUS: RC receiver present and healthy
+        self._t_open = None
 
     # -- connection -------------------------------------------------------------------------
     def open(self) -> "MavlinkLink":
+        if self.url.scheme == "serial" and not os.path.exists(self.url.device):
+            raise LinkError(f"cannot open {self.url.text!r}: no such device {self.url.device}")
         try:
             self._conn = adapter.Connection(self.url.pymavlink_device(), baud=self.url.baud or 57600,
                                             source_system=self.sysid, source_component=self.compid)
         except (OSError, ValueError) as exc:
             raise LinkError(f"cannot open {self.url.text!r}: {exc}") from None
         self._mav = self._conn.mav
+        self._t_open = time.monotonic()
         self.retry = filters.CommandRetry(self._send_command)
         if self.signing_key is not None:
             self._conn.setup_signing(self.signing_key, self.require_signing, COMPANION_LINK_ID)
@@ -101,7 +173,32 @@ class MavlinkLink:
                "implausible_telemetry_dropped": self.implausible}
         if self.signing_key is not None and self._conn is not None:
             out["signing"] = self._conn.signing_counts()
+        out.update(self.link_stats())
         return out
+
+    def link_stats(self) -> dict:
+        """Bytes and messages through the link since it opened, line errors (serial: CRC failures,
+        bytes skipped to resync), what was asked (SET_MESSAGE_INTERVAL) and what arrived."""
+        if self._conn is None or self._t_open is None:
+            return {}
+        secs = max(1e-6, time.monotonic() - self._t_open)
+        rx, tx = self._conn.byte_counts()
+        errs = dict(self._conn.line_errors)
+        doc = {"scheme": self.url.scheme, "seconds": round(secs, 2), "bytes_rx": rx, "bytes_tx": tx,
+               "rx_Bps": round(rx / secs, 1), "tx_Bps": round(tx / secs, 1),
+               "messages_rx": sum(self.rx_counts.values()),
+               "messages_rx_hz": {k: round(v / secs, 2) for k, v in sorted(self.rx_counts.items())},
+               "streams_asked_hz": dict(self.streams_asked),
+               "crc_errors": errs.get("crc", 0), "resync_skips": errs.get("resync", 0),
+               "unknown_message_ids": errs.get("unknown_id", 0), "other_bad_data": errs.get("other", 0),
+               "timesync": self.timesync.summary(), "id_clash": self.id_clash}
+        if self.url.scheme == "serial":
+            w = self._conn.serial_writer
+            doc.update(baud=self.url.baud, line_Bps=self.url.baud / 10.0,
+                       rx_line_share=round(rx / secs / (self.url.baud / 10.0), 3),
+                       tx_line_share=round(tx / secs / (self.url.baud / 10.0), 3),
+                       tx_frames_dropped=w.dropped_frames if w else 0, budget=self.budget.as_dict())
+        return doc
 
     @property
     def local_port(self) -> int:
@@ -162,6 +259,7 @@ class MavlinkLink:
             return
         if kind == "BAD_DATA" or self.target_compid is None or not self._is_target(msg):
             return
+        self.rx_counts[kind] = self.rx_counts.get(kind, 0) + 1
         if kind in filters.STATE_MESSAGES and not filters.plausible(msg):
             self.implausible += 1            # see filters.plausible
             return
@@ -194,6 +292,15 @@ class MavlinkLink:
         elif kind == "RESPONSE_EVENT_ERROR":
             if msg.target_system == self.sysid and msg.target_component == self.compid:
                 self.event_seq.on_error()
+        elif kind == "TIMESYNC":
+            self._on_timesync(msg)
+        elif kind == "PARAM_VALUE":
+            name = msg.param_id.decode("ascii", "replace") if isinstance(msg.param_id, bytes) else str(msg.param_id)
+            name = name.split("\x00")[0]
+            self.params[name] = (decode_param(msg.param_value, msg.param_type), int(msg.param_type))
+        elif kind == "SYS_STATUS":
+            rc = mavlink.MAV_SYS_STATUS_SENSOR_RC_RECEIVER
+            self.rc_healthy = bool(msg.onboard_control_sensors_present & rc and msg.onboard_control_sensors_health & rc)
         elif kind == "STATUSTEXT":
             sev = STATUSTEXT_SEVERITY[min(int(msg.severity), 7)]
             self.events.append(LinkEvent(now, str(msg.text), "statustext", severity=sev,
@@ -218,6 +325,7 @@ class MavlinkLink:
         """No ODOMETRY within FALLBACK_S of asking (or refused): ask LOCAL_POSITION_NED + ATTITUDE_QUATERNION."""
         self._fallback_at = None
         for msg_id in FALLBACK_STREAMS:
+            self.streams_asked[mavlink.mavlink_map[msg_id].msgname] = round(self._state_hz, 2)
             self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, 1e6 / self._state_hz)
         self.state_source = "local_position+attitude"
 
@@ -240,7 +348,20 @@ class MavlinkLink:
         if span is not None and self._conn is not None:
             self._mav.request_event_send(self.target_sysid, self.target_compid, span[0], span[1])
 
+    def _on_timesync(self, msg) -> None:
+        now_ns = time.monotonic_ns()
+        if msg.tc1 == 0:                 # PX4 asks: answer with our clock (PX4 then knows the offset too)
+            self._mav.timesync_send(now_ns, msg.ts1)
+            self.timesync.answered += 1
+        else:
+            self.timesync.on_reply(int(msg.tc1), int(msg.ts1), now_ns)
+
     def _on_heartbeat(self, msg, now: float) -> None:
+        if (msg.get_srcSystem(), msg.get_srcComponent()) == (self.sysid, self.compid) and self.id_clash is None:
+            self.id_clash = (self.sysid, self.compid)     # another node (or an echo) uses our ids
+            self.events.append(LinkEvent(now, f"another node on this link uses the companion's ids "
+                                              f"(sysid {self.sysid}, compid {self.compid}): ids clash",
+                                         "note", t_link_s=now - self._t0))
         if msg.autopilot == mavlink.MAV_AUTOPILOT_INVALID or msg.type in _NOT_AUTOPILOTS:
             return
         if self.target_compid is None:
@@ -261,6 +382,36 @@ class MavlinkLink:
             self._next_heartbeat = now + 1.0
             self._mav.heartbeat_send(mavlink.MAV_TYPE_ONBOARD_CONTROLLER, mavlink.MAV_AUTOPILOT_INVALID,
                                           0, 0, mavlink.MAV_STATE_ACTIVE)
+        if self.target_compid is not None and self.timesync.due(now):
+            self._mav.timesync_send(0, time.monotonic_ns())
+
+    # -- parameters -------------------------------------------------------------------------
+    def read_params(self, names, timeout_s: float = 3.0, retries: int = 3) -> dict:
+        """PARAM_REQUEST_READ each name (all at once), re-asking the missing ones after a wait
+        that follows the link's round trip (0.1..0.5 s), at most `retries` times and within
+        timeout_s in all. Returns {name: value} for those PARAM_VALUE answered (ints decoded)."""
+        names = [str(n) for n in names]
+        t_end = time.monotonic() + timeout_s
+        for n in names:
+            self.params.pop(n, None)
+        wait = 0.5
+        for attempt in range(retries + 1):
+            missing = [n for n in names if n not in self.params]
+            if not missing or time.monotonic() >= t_end:
+                break
+            t_ask = time.monotonic()
+            for n in missing:
+                self._mav.param_request_read_send(self.target_sysid, self.target_compid, n.encode(), -1)
+            t_wait = min(t_end, t_ask + wait)
+            first = None
+            while time.monotonic() < t_wait and any(n not in self.params for n in missing):
+                self.send_heartbeat_if_due()
+                self.poll(min(0.02, max(0.0, t_wait - time.monotonic())))
+                if first is None and any(n in self.params for n in missing):
+                    first = time.monotonic() - t_ask
+                    wait = min(0.5, max(0.1, 4.0 * first))
+                    t_wait = min(t_end, t_ask + wait)
+        return {n: self.params[n][0] for n in names if n in self.params}
 
     def command_long(self, command: int, *params: float) -> None:
         p = [float(x) for x in params] + [0.0] * (7 - len(params))
@@ -275,11 +426,26 @@ class MavlinkLink:
             self._mav.command_long_send(self.target_sysid, self.target_compid, command,
                                              confirmation, *p)
 
+    def set_budget(self, px4_rate_Bps: float | None) -> None:
+        """PX4's data rate on this link (MAV_x_RATE, from the preflight) replaces baud/20."""
+        self.budget = link_budget.for_link(self.url.baud or None, px4_rate_Bps)
+
+    def default_streams(self) -> dict[int, float]:
+        """The telemetry asked for: ODOMETRY at the state rate, or (a serial line without room for
+        it) the pair, as budget.py decides."""
+        b = self.budget
+        if b.state == "odometry":
+            return {mavlink.MAVLINK_MSG_ID_ODOMETRY: b.state_hz, mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 5.0}
+        return {**{m: b.state_hz for m in FALLBACK_STREAMS}, mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 2.0}
+
     def request_streams(self, rates_hz: dict[int, float] | None = None) -> None:
         """SET_MESSAGE_INTERVAL for each telemetry message the companion needs (ODOMETRY first: its
         refusal, or its absence for FALLBACK_S, asks the fallback pair at the same rate)."""
-        rates = rates_hz or DEFAULT_STREAMS_HZ
+        rates = rates_hz or self.default_streams()
+        if mavlink.MAVLINK_MSG_ID_ODOMETRY not in rates and FALLBACK_STREAMS[0] in rates:
+            self.state_source = "local_position+attitude"
         for msg_id, hz in rates.items():
+            self.streams_asked[mavlink.mavlink_map[msg_id].msgname] = round(float(hz), 2)
             self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, 1e6 / hz)
         if mavlink.MAVLINK_MSG_ID_ODOMETRY in rates and self.state_source != "odometry":
             self._state_hz = rates[mavlink.MAVLINK_MSG_ID_ODOMETRY]

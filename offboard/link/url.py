@@ -10,6 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
+MIN_BAUD, MAX_BAUD = 1200, 4_000_000     # what Linux UARTs (and PX4's SER_TELx_BAUD) offer
+
+
 class LinkError(Exception):
     """A connection problem, with a message fit for the user."""
 
@@ -63,6 +66,9 @@ def parse_url(text: str) -> LinkUrl:
     if scheme == "serial":
         device, sep, baud_s = rest.rpartition(":")
         if not sep or not baud_s.isdigit() or not device.startswith("/"):
-            raise LinkError(f"connect URL {text!r}: expected serial:///dev/NAME:BAUD")
-        return LinkUrl("serial", device=device, baud=int(baud_s), text=text)
+            raise LinkError(f"connect URL {text!r}: expected serial:///dev/NAME:BAUD, e.g. serial:///dev/ttyS1:921600")
+        baud = int(baud_s)
+        if not MIN_BAUD <= baud <= MAX_BAUD:
+            raise LinkError(f"connect URL {text!r}: baud {baud} out of range {MIN_BAUD}..{MAX_BAUD}")
+        return LinkUrl("serial", device=device, baud=baud, text=text)
     raise LinkError(f"connect URL {text!r}: unknown scheme {scheme!r} (udpin, udpout, serial)")

@@ -1,0 +1,74 @@
+"""What a link can carry, and the telemetry the companion asks for on it (docs/COMPANION.md,
+"Serial links").
+
+A serial line (8N1) carries baud/10 bytes/s each way. PX4 sends at most its MAVLink instance's
+data rate there: MAV_x_RATE, or baud/20 when that is 0 (half the line; PX4 scales every stream
+down, the ones asked for with SET_MESSAGE_INTERVAL too, when their sum exceeds it). The companion
+asks its state stream at the rate that fits `STATE_SHARE` of that data rate, from ODOMETRY when
+it fits at `MIN_STATE_HZ` or more (one coherent sample, ~230 bytes), else from LOCAL_POSITION_NED
++ ATTITUDE_QUATERNION (~90 bytes a sample). UDP links are not budgeted (PX4 SITL: 4 MB/s).
+Frame sizes are MAVLink 2's largest (header 10 + payload + CRC 2, unsigned).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mavlink_px4 import dialect as mv
+
+STATE_HZ = 250.0          # asked on an unbudgeted link (PX4 v1.16 SIH delivers ~120 Hz of ODOMETRY)
+STATE_SHARE = 0.6         # of PX4's data rate, for the state stream
+MIN_STATE_HZ = 40.0       # ODOMETRY only if it fits at least this often
+UPLINK_WARN, UPLINK_REFUSE = 0.5, 0.8     # setpoint stream as a share of the line, companion -> PX4
+
+
+def frame_bytes(msg_id: int) -> int:
+    """Largest MAVLink 2 frame of a message id (unsigned)."""
+    return 12 + int(mv.mavlink_map[msg_id].unpacker.size)
+
+
+ODOMETRY_B = frame_bytes(mv.MAVLINK_MSG_ID_ODOMETRY)
+PAIR_B = frame_bytes(mv.MAVLINK_MSG_ID_LOCAL_POSITION_NED) + frame_bytes(mv.MAVLINK_MSG_ID_ATTITUDE_QUATERNION)
+SETPOINT_B = frame_bytes(mv.MAVLINK_MSG_ID_SET_ATTITUDE_TARGET)
+
+
+@dataclass(frozen=True)
+class Budget:
+    line_Bps: float | None          # bytes/s each way (None: not a serial line)
+    px4_rate_Bps: float | None      # what PX4 sends at most (MAV_x_RATE or baud/20)
+    state: str                      # "odometry" | "local_position+attitude"
+    state_hz: float
+
+    def as_dict(self) -> dict:
+        return {"line_Bps": self.line_Bps, "px4_data_rate_Bps": self.px4_rate_Bps, "state_source_asked": self.state,
+                "state_hz_asked": round(self.state_hz, 1)}
+
+
+def for_link(baud: int | None, px4_rate_Bps: float | None = None) -> Budget:
+    """The state stream a link of `baud` (None: UDP) has room for; px4_rate_Bps: MAV_x_RATE if known (> 0)."""
+    if not baud:
+        return Budget(None, None, "odometry", STATE_HZ)
+    line = baud / 10.0
+    rate = float(px4_rate_Bps) if px4_rate_Bps else baud / 20.0
+    room = STATE_SHARE * min(rate, line)
+    odo_hz = room / ODOMETRY_B
+    if odo_hz >= MIN_STATE_HZ:
+        return Budget(line, rate, "odometry", min(STATE_HZ, odo_hz))
+    return Budget(line, rate, "local_position+attitude", min(STATE_HZ, room / PAIR_B))
+
+
+def uplink_share(baud: int | None, rate_hz: float) -> float | None:
+    """The share of the line (companion -> PX4) that setpoints at rate_hz take (None on UDP)."""
+    if not baud:
+        return None
+    return rate_hz * SETPOINT_B / (baud / 10.0)
+
+
+def uplink_problem(baud: int | None, rate_hz: float) -> tuple[str, str] | None:
+    """('refuse'|'warn', text) when the setpoint stream does not fit the line comfortably."""
+    share = uplink_share(baud, rate_hz)
+    if share is None or share <= UPLINK_WARN:
+        return None
+    most = int(UPLINK_WARN * baud / 10.0 / SETPOINT_B)
+    text = (f"--rate {rate_hz:g} Hz of setpoints needs {rate_hz * SETPOINT_B:,.0f} B/s, {share:.0%} of the "
+            f"{baud}-baud line ({baud / 10:,.0f} B/s); use --rate {most} or less")
+    return ("refuse" if share > UPLINK_REFUSE else "warn", text)
