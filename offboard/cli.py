@@ -1,4 +1,4 @@
-"""The `offboard` command: fly, daemon, goto, hold, status, view, reproduce, bench, batch (docs/COMPANION.md)."""
+"""The `offboard` command: fly, check, daemon, goto, hold, status, view, reproduce, bench, batch (docs/COMPANION.md)."""
 from __future__ import annotations
 
 import argparse
@@ -121,6 +121,14 @@ def build_parser() -> argparse.ArgumentParser:
         c.add_argument("--control", help="daemon control socket (default: $OFFBOARD_CONTROL or the daemon's default)")
         c.add_argument("--timeout", type=_float, default=5.0)
 
+    k = sub.add_parser("check", help="the preflight check alone: PX4's parameters against what offboard flight needs")
+    k.add_argument("--connect", required=True, help="autopilot URL (udpin://..., serial:///dev/X:BAUD)")
+    k.add_argument("--backend", choices=("pymavlink", "mavsdk"), default="pymavlink")
+    k.add_argument("--vehicle", help="vehicle file whose envelope PX4's is compared with (default px4_sih_quadx)")
+    k.add_argument("--rate", type=_finite_rate, default=100.0, help="the setpoint rate to check for, Hz (default 100)")
+    k.add_argument("--connect-timeout", type=_float, default=10.0)
+    k.add_argument("--json", metavar="FILE", help="write the report as JSON")
+
     from .viewer.command import add_parser as add_view_parser
     add_view_parser(sub)
 
@@ -143,6 +151,9 @@ def main(argv: list[str] | None = None) -> int:
         if a.command == "view":
             from .viewer.command import run_view
             return run_view(a)
+        if a.command == "check":
+            from .mission.onconnect import run_check
+            return run_check(a)
         if a.command == "daemon":
             from .daemon.service import run_daemon
             return run_daemon(a, _log_json)

@@ -24,7 +24,7 @@ from sim.commander import Commander
 from sim.estimator import Estimator, model_named
 from sim.events import EventSender
 from sim.navigator import Navigator, attitude_rates
-from sim.params import RATE_PID_NAMES, Params
+from sim.params import RATE_MAX_NAMES, RATE_PID_NAMES, Params
 from sim.profile import AXES, load_profile
 from sim.setpoints import SetpointStats, decode
 from sim.transport import Link, mavlink2 as mv
@@ -104,10 +104,14 @@ class Simulator:
         for axis, pid in zip(AXES, self.profile.pid):
             for term in ("p", "i", "d"):
                 self.params.set(RATE_PID_NAMES[(axis, term)], getattr(pid, term))
+        for name, r in zip(RATE_MAX_NAMES, veh.rate_max_radps):
+            self.params.set(name, float(np.float32(np.degrees(float(r)))))
+        self.params.set("MPC_TILTMAX_AIR", float(np.clip(getattr(veh, "tilt_max_deg", 45.0), 20.0, 89.0)))
         for name, value in cfg.params:
             self.params.set(name, value)
         self.mav_type = MAV_TYPE[veh.mav_type]
-        self.rate_max = np.asarray(veh.rate_max_radps, float)
+        # what PARAM_VALUE says (float32) is the limit: the companion reads the same number
+        self.rate_max = np.radians([float(np.float32(self.params[n])) for n in RATE_MAX_NAMES])
         self.vehicle = VehicleModel(self.profile, p0, ground_z_ned=gz if mc else 0.0)
         try:
             est_model = model_named(cfg.estimator or self.profile.estimator)

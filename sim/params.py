@@ -57,6 +57,7 @@ SPECS = [
     _f("MC_ROLLRATE_MAX", 220.0, 0.0, 1800.0),   # deg/s
     _f("MC_PITCHRATE_MAX", 220.0, 0.0, 1800.0),
     _f("MC_YAWRATE_MAX", 200.0, 0.0, 1800.0),
+    _f("MPC_TILTMAX_AIR", 45.0, 20.0, 89.0),     # deg
     _f("MC_ROLLRATE_P", 0.15, 0.0, 10.0),
     _f("MC_ROLLRATE_I", 0.2, 0.0, 10.0),
     _f("MC_ROLLRATE_D", 0.003, 0.0, 1.0),
@@ -69,6 +70,9 @@ SPECS = [
     _i("MAV_SYS_ID", 1, 1, 250),
     _i("SYS_AUTOSTART", 10040, 0, 9999999),
 ]
+# The rate limits (and MPC_TILTMAX_AIR) are the vehicle file's at start, as PX4's are its airframe's;
+# --param may lower them, and the simulator then refuses setpoints beyond them.
+RATE_MAX_NAMES = ("MC_ROLLRATE_MAX", "MC_PITCHRATE_MAX", "MC_YAWRATE_MAX")
 # Rate-PID parameters are written from the vehicle file's sim block at start.
 RATE_PID_NAMES = {(axis, term): f"MC_{axis.upper()}RATE_{term.upper()}"
                   for axis in ("roll", "pitch", "yaw") for term in ("p", "i", "d")}

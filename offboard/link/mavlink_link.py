@@ -147,6 +147,9 @@ class MavlinkLink:
         self.id_clash: tuple[int, int] | None = None     # another node heard with our sysid/compid
         self.rc_healthy: bool | None = None     # SYS_STATUS: RC receiver present and healthy
         self._t_open = None
+        self.streams_switched_off: list[str] = []   # budget.to_trim's, on a serial line
+        self._trim_at, self._trim_counts = None, {}
+        self._use_odometry = True                    # False: the budget asked the pair instead
 
     # -- connection -------------------------------------------------------------------------
     def open(self) -> "MavlinkLink":
@@ -197,7 +200,8 @@ class MavlinkLink:
             doc.update(baud=self.url.baud, line_Bps=self.url.baud / 10.0,
                        rx_line_share=round(rx / secs / (self.url.baud / 10.0), 3),
                        tx_line_share=round(tx / secs / (self.url.baud / 10.0), 3),
-                       tx_frames_dropped=w.dropped_frames if w else 0, budget=self.budget.as_dict())
+                       tx_frames_dropped=w.dropped_frames if w else 0, budget=self.budget.as_dict(),
+                       streams_switched_off=list(self.streams_switched_off))
         return doc
 
     @property
@@ -240,6 +244,8 @@ class MavlinkLink:
                 self.retry.poll()
             if self._fallback_at is not None and time.monotonic() >= self._fallback_at:
                 self._check_fallback(time.monotonic())
+            if self._trim_at is not None and time.monotonic() >= self._trim_at:
+                self._trim_streams(time.monotonic())
             remaining = deadline - time.monotonic()
             if n or remaining <= 0:
                 return n
@@ -264,7 +270,8 @@ class MavlinkLink:
             self.implausible += 1            # see filters.plausible
             return
         if kind == "ODOMETRY":
-            self._on_odometry(msg, now)
+            if self._use_odometry:
+                self._on_odometry(msg, now)
         elif kind in ("LOCAL_POSITION_NED", "ATTITUDE_QUATERNION") and now - self._t_odometry < ODOMETRY_FRESH_S:
             return                           # ODOMETRY is the state: one coherent sample
         elif kind == "LOCAL_POSITION_NED":
@@ -430,6 +437,24 @@ class MavlinkLink:
         """PX4's data rate on this link (MAV_x_RATE, from the preflight) replaces baud/20."""
         self.budget = link_budget.for_link(self.url.baud or None, px4_rate_Bps)
 
+    def _trim_streams(self, now: float) -> None:
+        """Once a second on a serial line: switch off what the companion does not read when the
+        line is too full for its state stream (budget.to_trim)."""
+        secs = now - self._trim_at + 1.0
+        self._trim_at = now + 1.0
+        counts, self._trim_counts = self._trim_counts, dict(self.rx_counts)
+        rates = {k: (v - counts.get(k, 0)) / secs for k, v in self.rx_counts.items()}
+        rx = self._conn.byte_counts()[0]
+        rx_Bps = (rx - counts.get("__bytes", rx)) / secs
+        self._trim_counts["__bytes"] = rx
+        if "__bytes" not in counts:
+            return                      # the first second only sets the counters
+        used = link_budget.USED if self._use_odometry else link_budget.USED - {"ODOMETRY"}
+        for name in link_budget.to_trim(rates, self.streams_asked, rates, rx_Bps, self.budget.line_Bps, used):
+            if name not in self.streams_switched_off:
+                self.streams_switched_off.append(name)
+                self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, link_budget.MSG_IDS[name], -1)
+
     def default_streams(self) -> dict[int, float]:
         """The telemetry asked for: ODOMETRY at the state rate, or (a serial line without room for
         it) the pair, as budget.py decides."""
@@ -444,6 +469,9 @@ class MavlinkLink:
         rates = rates_hz or self.default_streams()
         if mavlink.MAVLINK_MSG_ID_ODOMETRY not in rates and FALLBACK_STREAMS[0] in rates:
             self.state_source = "local_position+attitude"
+            self._use_odometry = False
+        if self.url.scheme == "serial" and self.budget.line_Bps:
+            self._trim_at = time.monotonic() + 1.0
         for msg_id, hz in rates.items():
             self.streams_asked[mavlink.mavlink_map[msg_id].msgname] = round(float(hz), 2)
             self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, 1e6 / hz)

@@ -59,6 +59,8 @@ class MavsdkLink:
         self._latest_sp = None
         self._sp_event = None
         self._offboard_started = False
+        self._counts: dict[str, int] = {}
+        self.rc_healthy = None
 
     # -- plumbing ----------------------------------------------------------------------------
     def _run(self, coro, timeout_s: float = 10.0):
@@ -143,7 +145,9 @@ class MavsdkLink:
         self._tasks.append(asyncio.ensure_future(self._sender()))
 
     async def _pump(self, subscribe, callback) -> None:
+        name = getattr(callback, "__name__", "?").lstrip("_").replace("on_", "")
         async for item in subscribe():
+            self._counts[name] = self._counts.get(name, 0) + 1
             callback(item, time.monotonic())
 
     async def _connection_watch(self) -> None:
@@ -197,14 +201,56 @@ class MavsdkLink:
         """MAVSDK sends the companion's HEARTBEAT itself."""
 
     def request_streams(self, rates_hz=None) -> None:
+        """Position/velocity and attitude at the state rate the line has room for (budget.py; MAVSDK
+        asks LOCAL_POSITION_NED and ATTITUDE_QUATERNION)."""
+        from . import budget
+        hz = budget.STATE_HZ
+        if self.url.scheme == "serial":          # MAVSDK always reads the pair: size it as the pair
+            hz = min(hz, budget.STATE_SHARE * self.url.baud / 20.0 / budget.PAIR_B)
+        self.streams_asked = {"LOCAL_POSITION_NED": round(hz, 2), "ATTITUDE_QUATERNION": round(hz, 2)}
+
         async def _rates():
             for setter in (self._telemetry.set_rate_position_velocity_ned,
                            self._telemetry.set_rate_attitude_quaternion):
                 try:
-                    await setter(250.0)
+                    await setter(hz)
                 except Exception as exc:
                     self._note(f"rate request refused: {exc}")
         self._spawn(_rates())
+
+    def read_params(self, names, timeout_s: float = 4.0, retries: int = 3) -> dict:
+        """The parameters through MAVSDK's Param plugin (it re-asks by itself); {name: value} of
+        those PX4 answered."""
+        from mavsdk.asyncio.plugins.param import ParamAsync
+
+        from .preflight import INT_PARAMS
+
+        async def _read():
+            p = ParamAsync(self._system)
+            out = {}
+
+            async def one(name):
+                get = p.get_param_int if name in INT_PARAMS else p.get_param_float
+                try:
+                    out[name] = await asyncio.wait_for(get(name), timeout_s)
+                except Exception:        # ParamError (does not exist, wrong type) or the timeout
+                    pass
+            await asyncio.gather(*(one(n) for n in names))
+            return out
+        try:
+            return self._run(_read(), timeout_s + 2.0)
+        except Exception:
+            return {}
+
+    def link_stats(self) -> dict:
+        """What MAVSDK shows of the link: the telemetry callbacks' rates (no byte counts)."""
+        secs = max(1e-6, time.monotonic() - self._t0)
+        return {"scheme": self.url.scheme, "seconds": round(secs, 2), "baud": self.url.baud or None,
+                "streams_asked_hz": dict(getattr(self, "streams_asked", {})),
+                "callbacks_hz": {k: round(v / secs, 2) for k, v in sorted(self._counts.items())}}
+
+    def robustness_stats(self) -> dict:
+        return self.link_stats()
 
     # -- commands ----------------------------------------------------------------------------
     def _ack_when_done(self, command: int, coro) -> None:

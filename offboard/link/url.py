@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-
 MIN_BAUD, MAX_BAUD = 1200, 4_000_000     # what Linux UARTs (and PX4's SER_TELx_BAUD) offer
 
 

@@ -14,9 +14,10 @@ from mavlink_px4.signing import SigningError, SigningOptions
 
 from ..atomic import write_json_atomic
 from ..config import ConfigError, check_point_free, load_gains, load_map, load_scenario, load_vehicle
-from ..link import LinkError, open_link
+from ..link import LinkError, open_link, preflight
 from ..paths import resolve_config
 from .controller import Controller
+from .onconnect import PreflightRefused, check_uplink, preflight_on_connect
 from .outcome import Outcome, exit_code
 from .recorder import Recorder
 from .runner import Mission, MissionConfig
@@ -148,6 +149,11 @@ def run_fly(a, log) -> int:
     if bundled and inp.start_map is None:
         print("offboard fly: error: --start X Y Z is required with the bundled simulator", file=sys.stderr)
         return exit_code(Outcome.CONFIG_ERROR)
+    try:
+        check_uplink(a.connect, a.rate, "offboard fly")        # serial: the line's room for setpoints
+    except (ConfigError, LinkError) as exc:
+        print(f"offboard fly: error: {exc}", file=sys.stderr)
+        return exit_code(Outcome.CONFIG_ERROR)
     sim = link = rec = None
     summary: dict = {}
     report = None
@@ -168,6 +174,9 @@ def run_fly(a, log) -> int:
         else:
             link = open_link(a.connect, a.backend, **link_kw)
         link.wait_heartbeat(a.connect_timeout)
+        # preflight from PX4's parameters; the envelope it found replaces the file's (onconnect.py)
+        pre = preflight_on_connect(link, inp.vehicle, a.rate, "offboard fly", log, quiet=a.quiet)
+        inp.vehicle = preflight.apply(inp.vehicle, pre)
         link.request_streams()
         ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust,
                          margin_m=safety_margin(a, inp.vehicle))
@@ -188,6 +197,7 @@ def run_fly(a, log) -> int:
         if on_tick:
             sys.stderr.write("\n")
         summary = _summary(report, inp, a, lockstep, wall, link)
+        summary["preflight"] = pre.as_dict()
         summary["certificate"] = mission.certificate.summary()
         sp = getattr(mission.clock, "spinner", None)
         if sp is not None:      # lockstep's waits: spun (a core was free) or blocked at once
@@ -195,6 +205,10 @@ def run_fly(a, log) -> int:
                                         "waits_blocked": sp.blocked, "waits_contended": sp.contended}
         if rec is not None and a.log:
             rec.write(a.log)
+    except PreflightRefused as exc:
+        summary = {"outcome": Outcome.PREFLIGHT_REFUSED.value, "reason": f"preflight: {exc}", "reached": False,
+                   "time_to_goal": None, "min_clearance": None, "collisions": None, "setpoints_sent": 0,
+                   "preflight": exc.report.as_dict(), "exit_code": exit_code(Outcome.PREFLIGHT_REFUSED)}
     except (LinkError, SimError) as exc:
         print(f"offboard fly: error: {exc}", file=sys.stderr)
         summary = {"outcome": (Outcome.SIM_FAILED if isinstance(exc, SimError) else Outcome.CONNECT_FAILED).value,

@@ -20,13 +20,14 @@ class Outcome(str, Enum):
     LAW_FAULT = "law_fault"              # the law refused the state (inside an obstacle, non-finite)
     INTERRUPTED = "interrupted"          # SIGINT/SIGTERM: Hold requested, then exit
     SIM_FAILED = "sim_failed"            # the bundled simulator did not start
+    PREFLIGHT_REFUSED = "preflight_refused"   # PX4's parameters make offboard flight unsafe: nothing sent
 
 
 EXIT_CODES = {
     Outcome.REACHED: 0, Outcome.LANDED: 0, Outcome.HELD: 0, Outcome.CONFIG_ERROR: 2, Outcome.CONNECT_FAILED: 3,
     Outcome.REFUSED: 4, Outcome.CLEARANCE: 5, Outcome.STALE: 6, Outcome.PILOT_OVERRIDE: 7,
     Outcome.LINK_LOST: 8, Outcome.TIMEOUT: 9, Outcome.LAW_FAULT: 10, Outcome.SIM_FAILED: 11,
-    Outcome.CLIMB_TIMEOUT: 12,
+    Outcome.CLIMB_TIMEOUT: 12, Outcome.PREFLIGHT_REFUSED: 13,
     Outcome.INTERRUPTED: 130,
 }
 
