@@ -112,6 +112,11 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--start", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="take-off point, map frame")
     d.add_argument("--view", type=_port, metavar="PORT",
                    help="serve the live 3D view on http://127.0.0.1:PORT/ (0: a free port, given in the ready line)")
+    d.add_argument("--config", metavar="FILE", help="the daemon's flags as a YAML mapping (flags given here win; "
+                                                    "packaging/systemd/daemon.yaml)")
+    d.add_argument("--log-dir", metavar="DIR", help="each mission's CSV log and summary JSON go here")
+    d.add_argument("--log-dir-max-mb", type=_float, default=100.0,
+                   help="--log-dir's bound: the oldest flights are deleted beyond it (default 100 MB)")
 
     for name, hlp in (("goto", "send a goal to the daemon"), ("hold", "ask the daemon to hold"),
                       ("status", "print the daemon's status"), ("reload-map", "ask the daemon to reload its map")):
@@ -143,7 +148,16 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in ("reproduce", "bench", "batch"):
         return _delegate(argv[0], argv[1:])
-    a = build_parser().parse_args(argv)
+    parser = build_parser()
+    if argv and argv[0] == "daemon":
+        from .config import ConfigError
+        from .daemon.config import expand
+        try:
+            argv = expand(argv, parser)           # --config FILE: its flags first, the command line's win
+        except ConfigError as exc:
+            print(f"offboard daemon: error: {exc}", file=sys.stderr)
+            return 2
+    a = parser.parse_args(argv)
     try:
         if a.command == "fly":
             from .mission.fly import run_fly
@@ -155,8 +169,9 @@ def main(argv: list[str] | None = None) -> int:
             from .mission.onconnect import run_check
             return run_check(a)
         if a.command == "daemon":
+            from .daemon.journal import make_logger
             from .daemon.service import run_daemon
-            return run_daemon(a, _log_json)
+            return run_daemon(a, make_logger())
         from .daemon.client import run_client
         return run_client(a)
     except KeyboardInterrupt:

@@ -2,10 +2,16 @@
 
 Re-entry policy (docs/COMPANION.md): after a failsafe, a pilot override or a lost link the daemon
 never re-enters OFFBOARD by itself; only a new `goto` does. SIGHUP reloads the map; SIGTERM asks
-PX4 for Hold (if the vehicle is armed) and exits.
+PX4 for Hold (if the vehicle is armed) and exits. As a service (packaging/systemd/): its flags
+from `--config FILE` (config.py), its events as journald reads them (journal.py), each mission's
+log and summary in `--log-dir` within `--log-dir-max-mb` (logdir.py). At start, control requests
+wait (at most STARTUP_S) until the link is up and the vehicle's state is in, so the first
+`status` after a restart reports the vehicle as it is (often in PX4's failsafe) and nothing else
+happens: the daemon never re-enters OFFBOARD on its own.
 """
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import time
@@ -21,6 +27,7 @@ from .control import ControlError, ControlServer, default_address
 
 RECONNECT_S = 1.0
 LINK_TIMEOUT_S = 3.0
+STARTUP_S = 4.0          # requests held at start until the vehicle's state is in (< the server's 5 s)
 
 
 class Daemon:
@@ -42,6 +49,15 @@ class Daemon:
         self.stop_reason: str | None = None
         self.reload_requested = False
         self.feed = None            # the live view's sink (--view), given every tick like a Recorder
+        self.preflight = None       # the last link's preflight report (offboard/link/preflight.py)
+        self.t_start = time.monotonic()
+        self.started = False        # the link came up with a state, or STARTUP_S passed
+        self.logdir = None
+        if getattr(a, "log_dir", None):
+            from .logdir import LogDir
+            self.logdir = LogDir(a.log_dir, a.log_dir_max_mb)
+        self.recorder = None
+        self.file_vehicle = self.inp.vehicle
 
     # -- link supervision --------------------------------------------------------------------
     def ensure_link(self) -> bool:
@@ -55,10 +71,28 @@ class Daemon:
                 link.close()
             self.log("link_waiting", error=str(exc))
             return False
+        self.run_preflight(link)
         link.request_streams()
         self.link = link
         self.log("link_up", sysid=link.target_sysid, compid=link.target_compid, mode=link.state.mode)
         return True
+
+    def run_preflight(self, link) -> None:
+        """PX4's parameters, at every link up: the envelope for the next missions, or a refusal
+        that every goto is answered with."""
+        from ..link import preflight
+        from ..mission.onconnect import PreflightRefused, preflight_on_connect
+        try:
+            self.preflight = preflight_on_connect(link, self.file_vehicle, self.a.rate, "offboard daemon",
+                                                  quiet=True)
+        except PreflightRefused as exc:
+            self.preflight = exc.report
+            self.log("preflight_refused", refusals=[f.line() for f in exc.report.refusals])
+            return
+        self.inp.vehicle = preflight.apply(self.file_vehicle, self.preflight)
+        self.ctl = None                          # built again with this envelope
+        self.log("preflight", warnings=[f.line() for f in self.preflight.warnings],
+                 envelope=self.preflight.envelope_line())
 
     def drop_link(self, why: str) -> None:
         self.log("link_down", reason=why)
@@ -98,6 +132,9 @@ class Daemon:
             return {"ok": False, "error": str(exc)}
         if self.link is None:
             return {"ok": False, "error": "no link to the autopilot (reconnecting)"}
+        if self.preflight is not None and self.preflight.refused:
+            return {"ok": False, "error": "preflight refused: " + "; ".join(
+                f"{f.param} = {f.value}: {f.text}" for f in self.preflight.refusals)}
         goal_ned = m.from_map_frame(goal_map)
         if self.mission is not None and not self.mission.done:
             self.mission.set_goal(goal_ned)
@@ -115,7 +152,13 @@ class Daemon:
                             hold_at_goal=True, lockstep_tolerance_ms=a.lockstep_tolerance_ms,
                             lockstep_resend_s=a.lockstep_resend_ms / 1000.0,
                             lockstep_spin_s=a.lockstep_spin_us * 1e-6, **criteria(a))
-        self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, recorder=self.feed, log=self.log)
+        self.recorder = None
+        if self.logdir is not None:
+            from ..mission.recorder import Recorder
+            self.recorder = Recorder(inp.obstacle_map.frame)
+        sinks = [r for r in (self.feed, self.recorder) if r is not None]
+        rec = sinks[0] if len(sinks) == 1 else _Tee(sinks) if sinks else None
+        self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, recorder=rec, log=self.log)
         self.log("mission_start", goal=[round(float(x), 3) for x in inp.obstacle_map.to_map_frame(goal_ned)])
 
     def reload_map(self) -> dict:
@@ -135,18 +178,57 @@ class Daemon:
         return {"ok": True, "obstacles": m.n_obstacles}
 
     def status(self) -> dict:
-        base = {"link": self.link is not None, "map": self.inp.map_path}
+        base = {"link": self.link is not None, "map": self.inp.map_path,
+                "uptime_s": round(time.monotonic() - self.t_start, 2)}
         if self.mission is not None:
             base.update(self.mission.status())
         elif self.link is not None:
             s = self.link.state
-            base.update({"phase": "idle", "mode": s.mode, "armed": s.armed})
+            pos = self.inp.obstacle_map.to_map_frame(s.p_ned) if s.has_position else None
+            base.update({"phase": "idle", "mode": s.mode, "armed": s.armed,
+                         "position": None if pos is None else [round(float(x), 3) for x in pos]})
         else:
             base.update({"phase": "no_link"})
+        if self.link is not None:
+            from ..link.state import LANDED_NAMES
+            base["landed_state"] = LANDED_NAMES.get(self.link.state.landed_state, "undefined")
+        if self.preflight is not None:
+            base["preflight"] = {"refused": self.preflight.refused, "warnings": len(self.preflight.warnings),
+                                 "envelope": self.preflight.envelope_line()}
         return base
+
+    def _mission_done(self, m) -> None:
+        """The mission's log and summary into --log-dir (bounded)."""
+        if self.logdir is None:
+            return
+        r = m.report
+        summary = {"outcome": r.outcome.value if r.outcome else None, "reason": r.reason, "reached": r.reached,
+                   "time_to_goal": r.time_to_goal, "setpoints_sent": r.setpoints_sent,
+                   "min_clearance": r.min_clearance if r.min_clearance < float("inf") else None,
+                   "final_error_m": r.final_error_m, "hold_confirmed": r.hold_confirmed,
+                   "goal_map": m.status().get("goal"), "map": self.inp.map_path, "frame": self.inp.obstacle_map.frame,
+                   "link": self.link.robustness_stats() if self.link is not None else None,
+                   "preflight": self.preflight.as_dict() if self.preflight is not None else None}
+        try:
+            csv_path, json_path = self.logdir.write(self.recorder, summary)
+        except OSError as exc:
+            self.log("log_dir_error", error=str(exc))
+            return
+        self.log("flight_logged", log=str(csv_path), summary=str(json_path), log_dir_bytes=self.logdir.size(),
+                 deleted_total=self.logdir.deleted)
 
     # -- loop --------------------------------------------------------------------------------
     def step(self, server: ControlServer) -> None:
+        if not self.started:
+            self.started = (time.monotonic() - self.t_start > STARTUP_S or
+                            (self.link is not None and self.link.state.has_position))
+            if not self.started:
+                if self.ensure_link():
+                    self.link.send_heartbeat_if_due()
+                    self.link.poll(0.02)
+                else:
+                    time.sleep(0.2)
+                return
         while not server.requests.empty():
             req, reply_q = server.requests.get_nowait()
             reply_q.put(self.handle(req))
@@ -160,6 +242,7 @@ class Daemon:
             m.tick()
             if m.done:
                 self.log("mission_end", outcome=m.report.outcome.value, reason=m.report.reason)
+                self._mission_done(m)
                 if m.report.outcome.value in ("link_lost",):
                     self.drop_link(m.report.reason)
             return
@@ -181,6 +264,17 @@ class Daemon:
         self.log("exit", reason=self.stop_reason)
         if self.link is not None:
             self.link.close()
+
+
+class _Tee:
+    """Two per-tick sinks (the live view and the log directory's Recorder) as one."""
+
+    def __init__(self, sinks):
+        self.sinks = sinks
+
+    def add(self, *args, **kw) -> None:
+        for s in self.sinks:
+            s.add(*args, **kw)
 
 
 def _start_view(d: Daemon, port: int | None):
@@ -208,13 +302,20 @@ def run_daemon(a, log) -> int:
         print(f"offboard daemon: error: {exc}", file=sys.stderr)
         return 2
     extra = {"view": view.server.url, "view_port": view.server.port} if view else {}
-    log("ready", control=server.address, connect=a.connect, map=d.inp.map_path, **extra)
+    if d.logdir is not None:
+        extra.update(log_dir=str(d.logdir.path), log_dir_max_mb=a.log_dir_max_mb)
+    log("ready", control=server.address, connect=a.connect, map=d.inp.map_path, pid=os.getpid(), **extra)
+    from .journal import Notifier
+    notifier = Notifier()
+    notifier.notify("READY=1")
     signal.signal(signal.SIGTERM, lambda *_: setattr(d, "stop_reason", "SIGTERM"))
     signal.signal(signal.SIGINT, lambda *_: setattr(d, "stop_reason", "SIGINT"))
     signal.signal(signal.SIGHUP, lambda *_: setattr(d, "reload_requested", True))
     try:
         while d.stop_reason is None:
             d.step(server)
+            notifier.alive()
+        notifier.notify("STOPPING=1")
         d.shutdown()
     finally:
         server.close()

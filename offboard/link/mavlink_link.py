@@ -45,7 +45,7 @@ _NOT_AUTOPILOTS = {mavlink.MAV_TYPE_GCS, mavlink.MAV_TYPE_ONBOARD_CONTROLLER}
 TYPE_MASK_BODY_RATES = mavlink.ATTITUDE_TARGET_TYPEMASK_ATTITUDE_IGNORE   # 128
 COMPANION_LINK_ID = 3            # MAVLink 2 signing link id of the companion's stream
 TIMESYNC_PERIOD_S = 1.0          # the companion's TIMESYNC requests (the first few faster)
-TIMESYNC_KEEP = 16               # the offset is the lowest-round-trip sample of the last 16
+TIMESYNC_KEEP = 30               # the offset: a line through the last 30 samples (TimeSync)
 _INT_PARAM_TYPES = {mavlink.MAV_PARAM_TYPE_UINT8: "<B", mavlink.MAV_PARAM_TYPE_INT8: "<b",
                     mavlink.MAV_PARAM_TYPE_UINT16: "<H", mavlink.MAV_PARAM_TYPE_INT16: "<h",
                     mavlink.MAV_PARAM_TYPE_UINT32: "<I", mavlink.MAV_PARAM_TYPE_INT32: "<i"}
@@ -62,10 +62,13 @@ def decode_param(value: float, param_type: int) -> float | int:
 
 class TimeSync:
     """TIMESYNC (MAVLink's time synchronisation) with the autopilot on the companion's monotonic
-    clock (ns). Our requests (tc1 = 0, ts1 = our time) come back with tc1 = PX4's time: offset =
-    tc1 - (ts1 + t_rx) / 2, PX4 minus ours, from the sample with the lowest round trip among the
-    last TIMESYNC_KEEP (the one least skewed by queueing). PX4's own requests are answered with our
-    time, so PX4 estimates the same offset itself (its ULog's timesync_status)."""
+    clock (ns). Our requests (tc1 = 0, ts1 = our time) come back with tc1 = PX4's time: a sample
+    offset = tc1 - (ts1 + t_rx) / 2 (PX4 minus ours), good to half its round trip. PX4's clock runs
+    at its own rate (SITL's follows the simulation: 0.5 % off the wall clock was seen), so the
+    estimate is a line through the last TIMESYNC_KEEP samples whose round trip is near the
+    shortest: offset(t) = offset_ns + skew * (t - t_ref). PX4's own requests are answered with our
+    time, so PX4 estimates the same offset itself (its ULog's timesync_status.estimated_offset, us).
+    A companion log row at monotonic time t (s) is at PX4 time t * 1e6 + offset(t) / 1000 us."""
 
     def __init__(self):
         self.samples: list[tuple[int, int, int]] = []    # (t_rx_ns, rtt_ns, offset_ns)
@@ -87,29 +90,38 @@ class TimeSync:
         self.samples.append((t_rx_ns, rtt, int(tc1 - (ts1 + t_rx_ns) // 2)))
         del self.samples[:-TIMESYNC_KEEP]
 
-    def best(self):
-        return min(self.samples, key=lambda s: s[1]) if self.samples else None
+    def fit(self):
+        """(t_ref_ns, offset_ns at t_ref, skew, rtt_ns used) or None."""
+        if not self.samples:
+            return None
+        rmin = min(s[1] for s in self.samples)
+        good = [s for s in self.samples if s[1] <= max(1.5 * rmin, rmin + 1_000_000)]
+        t_ref = good[-1][0]
+        if len(good) < 3 or good[-1][0] - good[0][0] < 2_000_000_000:
+            b = min(good, key=lambda s: s[1])
+            return t_ref, b[2], 0.0, b[1]
+        ts = np.array([(g[0] - t_ref) * 1e-9 for g in good])
+        off = np.array([g[2] - good[-1][2] for g in good], float)
+        skew, icpt = np.polyfit(ts, off, 1)
+        return t_ref, int(good[-1][2] + icpt), float(skew) * 1e-9, int(np.median([g[1] for g in good]))
 
-    def offset_ns(self) -> int | None:
-        b = self.best()
-        return None if b is None else b[2]
+    def offset_ns(self, t_ns: int | None = None) -> int | None:
+        f = self.fit()
+        if f is None:
+            return None
+        t_ref, off, skew, _ = f
+        return int(off + skew * ((t_ns if t_ns is not None else t_ref) - t_ref))
 
     def summary(self) -> dict | None:
-        b = self.best()
-        if b is None:
+        f = self.fit()
+        if f is None:
             return {"samples": 0, "requests_sent": self.sent, "px4_requests_answered": self.answered}
+        t_ref, off, skew, rtt = f
         rtts = sorted(s[1] for s in self.samples)
-        return {"offset_ns": b[2], "rtt_ms": round(b[1] / 1e6, 3), "rtt_median_ms": round(rtts[len(rtts) // 2] / 1e6, 3),
+        return {"offset_ns": off, "t_ref_s": round(t_ref * 1e-9, 6), "skew_ppm": round(skew * 1e6, 1),
+                "rtt_ms": round(rtt / 1e6, 3), "rtt_min_ms": round(rtts[0] / 1e6, 3),
                 "samples": len(self.samples), "requests_sent": self.sent, "px4_requests_answered": self.answered,
-                "clock": "companion CLOCK_MONOTONIC ns; PX4 time = companion + offset_ns (PX4's boot time, "
-                         "the ULog's timestamps x 1000)"}
-
-
-@dataclass(frozen=True)
-class Ack:
-    t_wall: float
-    command: int
-    result: int
+                "clock": "companion CLOCK_MONOTONIC; PX4 time (ns) = t + offset_ns + skew_ppm * 1e-6 * (t - t_ref)"}
 
 
 class MavlinkLink:

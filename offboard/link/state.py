@@ -16,6 +16,8 @@ from mavlink_px4 import dialect as _mv  # noqa: E402
 LANDED_UNDEFINED, LANDED_ON_GROUND, LANDED_IN_AIR, LANDED_TAKEOFF, LANDED_LANDING = (
     _mv.MAV_LANDED_STATE_UNDEFINED, _mv.MAV_LANDED_STATE_ON_GROUND, _mv.MAV_LANDED_STATE_IN_AIR,
     _mv.MAV_LANDED_STATE_TAKEOFF, _mv.MAV_LANDED_STATE_LANDING)
+LANDED_NAMES = {LANDED_UNDEFINED: "undefined", LANDED_ON_GROUND: "on_ground", LANDED_IN_AIR: "in_air",
+                LANDED_TAKEOFF: "takeoff", LANDED_LANDING: "landing"}
 
 
 @dataclass(frozen=True)

@@ -159,7 +159,7 @@ class SerialLine(threading.Thread):
 
     def __init__(self, companion_pty: Path, baud: int, *, vehicle_pty: Path | None = None,
                  vehicle_udp: tuple[int, tuple | None] | None = None, error_rate: float = 0.0,
-                 buffer_bytes: int = 4096, seed: int = 1):
+                 buffer_bytes: int = 4096, seed: int = 1, record_setpoints: bool = False):
         super().__init__(daemon=True)
         assert (vehicle_pty is None) != (vehicle_udp is None)
         rng = np.random.default_rng(seed)
@@ -178,6 +178,12 @@ class SerialLine(threading.Thread):
             self.peer = vehicle_udp[1]
             self._learn_peer = self.peer is None
         self.frozen = False               # drop everything the vehicle sends (a cut wire)
+        self.setpoints: list[tuple] = []  # SET_ATTITUDE_TARGET going up, as the relay of tests/px4/rig.py
+        self._up_parser = None
+        if record_setpoints:
+            os.environ.setdefault("MAVLINK20", "1")
+            from mavlink_px4 import adapter, dialect
+            self._up_parser = adapter.robust(dialect.MAVLink(None))
         self._halt = threading.Event()
         self.t_start = time.monotonic()
 
@@ -201,6 +207,16 @@ class SerialLine(threading.Thread):
     def stats(self) -> dict:
         return {"baud": self.baud, "seconds": round(time.monotonic() - self.t_start, 2),
                 "down": self.down.stats(), "up": self.up.stats(), "framer_skipped_bytes": self.framer.skipped}
+
+    def _record(self, data: bytes, t_wall: float) -> None:
+        try:
+            msgs = self._up_parser.parse_buffer(data) or []
+        except Exception:
+            return
+        for m in msgs:
+            if m.get_type() == "SET_ATTITUDE_TARGET":
+                self.setpoints.append((t_wall, int(m.type_mask), m.body_roll_rate, m.body_pitch_rate,
+                                       m.body_yaw_rate, m.thrust))
 
     @staticmethod
     def _write(fd: int, data: bytes) -> bytes:
@@ -251,6 +267,8 @@ class SerialLine(threading.Thread):
             pend_comp = self._write(self.comp_fd, pend_comp + self.down.due(now)) if (pend_comp or self.down.fifo) \
                 else pend_comp
             up = self.up.due(now)
+            if up and self._up_parser is not None:
+                self._record(up, time.time())
             if self.veh_fd is not None:
                 if pend_veh or up:
                     pend_veh = self._write(self.veh_fd, pend_veh + up)

@@ -66,6 +66,23 @@ def test_timesync_takes_the_lowest_round_trip():
     assert ts.summary()["samples"] == 2
 
 
+def test_timesync_follows_a_clock_that_runs_off_rate():
+    """PX4's clock 5000 ppm slow against ours (SITL under load), 2 ms round trips with jitter."""
+    import numpy as np
+    rng = np.random.default_rng(3)
+    ts = TimeSync()
+    for k in range(30):
+        t_tx = 1_000_000_000 * (k + 1)
+        rtt = int(2_000_000 + rng.uniform(0, 3_000_000))
+        mid = t_tx + rtt // 2
+        px4 = int(500_000_000_000 + mid * (1 - 5e-3))
+        ts.on_reply(tc1=px4, ts1=t_tx, t_rx_ns=t_tx + rtt)
+    s = ts.summary()
+    assert abs(s["skew_ppm"] + 5000) < 100
+    t = 31_000_000_000
+    assert abs(ts.offset_ns(t) - (500_000_000_000 - 5e-3 * t)) < 1_000_000       # within 1 ms
+
+
 def test_framer_resyncs_on_junk():
     f = _Framer()
     frame = bytes([0xFD, 3, 0, 0, 0, 1, 1, 0, 0, 0, 7, 7, 7, 0xAA, 0xBB])
