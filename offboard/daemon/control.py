@@ -96,7 +96,7 @@ class ControlServer:
                     q: queue.Queue = queue.Queue()
                     self.requests.put((req, q))
                     try:
-                        reply = q.get(timeout=5.0)
+                        reply = q.get(timeout=10.0)
                     except queue.Empty:
                         reply = {"ok": False, "error": "daemon busy"}
                 fh.write((json.dumps(reply, default=str) + "\n").encode())

@@ -63,6 +63,7 @@ class Notifier:
             try:
                 self.sock = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
                 self.sock.connect(addr)
+                self.sock.setblocking(False)     # a notice is never worth a stalled control loop
             except OSError:
                 self.sock = None
         usec = os.environ.get("WATCHDOG_USEC", "")

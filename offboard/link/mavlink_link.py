@@ -124,6 +124,13 @@ class TimeSync:
                 "clock": "companion CLOCK_MONOTONIC; PX4 time (ns) = t + offset_ns + skew_ppm * 1e-6 * (t - t_ref)"}
 
 
+@dataclass(frozen=True)
+class Ack:
+    t_wall: float
+    command: int
+    result: int
+
+
 class MavlinkLink:
     """One MAVLink connection to one autopilot (pymavlink backend)."""
 
