@@ -19,14 +19,27 @@ STATE_HZ = 250.0          # asked on an unbudgeted link (PX4 v1.16 SIH delivers 
 STATE_SHARE = 0.6         # of PX4's data rate, for the state stream
 MIN_STATE_HZ = 40.0       # ODOMETRY only if it fits at least this often
 UPLINK_WARN, UPLINK_REFUSE = 0.5, 0.8     # setpoint stream as a share of the line, companion -> PX4
-# Trimming (serial lines only): once a second, if the state stream arrives below TRIM_ARRIVED of
-# what was asked, or PX4 sends more than TRIM_RX_SHARE of the line, every other stream the
-# companion does not read that comes at TRIM_MIN_HZ or more is switched off (SET_MESSAGE_INTERVAL
-# -1), once. A GCS sharing this very line through a router loses them too: give it its own port.
-TRIM_ARRIVED, TRIM_RX_SHARE, TRIM_MIN_HZ = 0.8, 0.7, 0.9
+# Trimming (serial lines only): when the state stream is asked, if what PX4 already sends plus the
+# state asked exceeds TRIM_AT_ASK of PX4's data rate; then once a second, if the state stream
+# arrives below TRIM_ARRIVED of what was asked, or PX4 sends more than TRIM_RX_SHARE of the line:
+# every stream the companion does not read that comes at TRIM_MIN_HZ or more is switched off
+# (SET_MESSAGE_INTERVAL -1), once. A GCS sharing this very line through a router loses them too:
+# give it its own port.
+TRIM_ARRIVED, TRIM_RX_SHARE, TRIM_MIN_HZ, TRIM_AT_ASK = 0.8, 0.7, 0.9, 0.9
 USED = frozenset({"HEARTBEAT", "ODOMETRY", "LOCAL_POSITION_NED", "ATTITUDE_QUATERNION", "EXTENDED_SYS_STATE",
                   "COMMAND_ACK", "EVENT", "CURRENT_EVENT_SEQUENCE", "RESPONSE_EVENT_ERROR", "STATUSTEXT",
                   "TIMESYNC", "PARAM_VALUE", "SYS_STATUS"})
+
+
+def unused_streams(rates_hz: dict[str, float], asked_hz: dict[str, float], used=USED) -> list[str]:
+    """Periodic streams the companion does not read, biggest (bytes/s) first."""
+    unused = [n for n, hz in rates_hz.items() if n not in used and n not in asked_hz and hz >= TRIM_MIN_HZ
+              and n in MSG_IDS]
+    return sorted(unused, key=lambda n: -rates_hz[n] * frame_bytes(MSG_IDS[n]))
+
+
+def state_Bps(asked_hz: dict[str, float]) -> float:
+    return sum(hz * frame_bytes(MSG_IDS[n]) for n, hz in asked_hz.items() if n in MSG_IDS)
 
 
 def to_trim(rates_hz: dict[str, float], asked_hz: dict[str, float], arrived_hz: dict[str, float],
@@ -37,9 +50,7 @@ def to_trim(rates_hz: dict[str, float], asked_hz: dict[str, float], arrived_hz: 
     starved = any(arrived_hz.get(n, 0.0) < TRIM_ARRIVED * asked_hz[n] for n in state)
     if not (starved or rx_Bps > TRIM_RX_SHARE * line_Bps):
         return []
-    unused = [n for n, hz in rates_hz.items() if n not in used and n not in asked_hz and hz >= TRIM_MIN_HZ
-              and n in MSG_IDS]
-    return sorted(unused, key=lambda n: -rates_hz[n] * frame_bytes(MSG_IDS[n]))
+    return unused_streams(rates_hz, asked_hz, used)
 
 
 MSG_IDS = {cls.msgname: mid for mid, cls in mv.mavlink_map.items()}

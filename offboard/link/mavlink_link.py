@@ -452,9 +452,47 @@ class MavlinkLink:
             self._mav.command_long_send(self.target_sysid, self.target_compid, command,
                                              confirmation, *p)
 
+    def wait_streams(self, timeout_s: float = 6.0, share: float = 0.7, window_s: float = 1.0) -> dict:
+        """Until every state stream asked arrives at `share` of its rate over `window_s` (PX4
+        scales its streams to the line and takes a moment to give room to the ones asked), at
+        most timeout_s. Returns {"seconds", "settled", "hz"}."""
+        names = [n for n in self.streams_asked if n in ("ODOMETRY", "LOCAL_POSITION_NED", "ATTITUDE_QUATERNION")]
+        t0 = time.monotonic()
+        marks = [(t0, {n: self.rx_counts.get(n, 0) for n in names})]
+        hz: dict = {}
+        while time.monotonic() - t0 < timeout_s:
+            self.send_heartbeat_if_due()
+            self.poll(0.05)
+            now = time.monotonic()
+            marks.append((now, {n: self.rx_counts.get(n, 0) for n in names}))
+            while len(marks) > 2 and now - marks[1][0] >= window_s:
+                marks.pop(0)
+            t_a, c_a = marks[0]
+            if now - t_a >= window_s:
+                hz = {n: (self.rx_counts.get(n, 0) - c_a[n]) / (now - t_a) for n in names}
+                if all(hz[n] >= share * self.streams_asked[n] for n in names):
+                    return {"seconds": round(now - t0, 2), "settled": True, "hz": {k: round(v, 1) for k, v in hz.items()}}
+        return {"seconds": round(time.monotonic() - t0, 2), "settled": False, "hz": {k: round(v, 1) for k, v in hz.items()}}
+
     def set_budget(self, px4_rate_Bps: float | None) -> None:
         """PX4's data rate on this link (MAV_x_RATE, from the preflight) replaces baud/20."""
         self.budget = link_budget.for_link(self.url.baud or None, px4_rate_Bps)
+
+    def _trim_now(self) -> None:
+        """At the stream request: what PX4 sends already plus the state asked, against PX4's rate."""
+        secs = max(1e-3, time.monotonic() - self._t_open)
+        rates = {k: v / secs for k, v in self.rx_counts.items()}
+        need = self._conn.byte_counts()[0] / secs + link_budget.state_Bps(self.streams_asked)
+        if secs < 0.5 or need <= link_budget.TRIM_AT_ASK * self.budget.px4_rate_Bps:
+            return
+        used = link_budget.USED if self._use_odometry else link_budget.USED - {"ODOMETRY"}
+        self._switch_off(link_budget.unused_streams(rates, self.streams_asked, used))
+
+    def _switch_off(self, names) -> None:
+        for name in names:
+            if name not in self.streams_switched_off:
+                self.streams_switched_off.append(name)
+                self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, link_budget.MSG_IDS[name], -1)
 
     def _trim_streams(self, now: float) -> None:
         """Once a second on a serial line: switch off what the companion does not read when the
@@ -469,10 +507,7 @@ class MavlinkLink:
         if "__bytes" not in counts:
             return                      # the first second only sets the counters
         used = link_budget.USED if self._use_odometry else link_budget.USED - {"ODOMETRY"}
-        for name in link_budget.to_trim(rates, self.streams_asked, rates, rx_Bps, self.budget.line_Bps, used):
-            if name not in self.streams_switched_off:
-                self.streams_switched_off.append(name)
-                self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, link_budget.MSG_IDS[name], -1)
+        self._switch_off(link_budget.to_trim(rates, self.streams_asked, rates, rx_Bps, self.budget.line_Bps, used))
 
     def default_streams(self) -> dict[int, float]:
         """The telemetry asked for: ODOMETRY at the state rate, or (a serial line without room for
@@ -489,11 +524,12 @@ class MavlinkLink:
         if mavlink.MAVLINK_MSG_ID_ODOMETRY not in rates and FALLBACK_STREAMS[0] in rates:
             self.state_source = "local_position+attitude"
             self._use_odometry = False
-        if self.url.scheme == "serial" and self.budget.line_Bps:
-            self._trim_at = time.monotonic() + 1.0
         for msg_id, hz in rates.items():
             self.streams_asked[mavlink.mavlink_map[msg_id].msgname] = round(float(hz), 2)
             self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, 1e6 / hz)
+        if self.url.scheme == "serial" and self.budget.line_Bps:
+            self._trim_at = time.monotonic() + 1.0
+            self._trim_now()
         if mavlink.MAVLINK_MSG_ID_ODOMETRY in rates and self.state_source != "odometry":
             self._state_hz = rates[mavlink.MAVLINK_MSG_ID_ODOMETRY]
             self._fallback_at = time.monotonic() + FALLBACK_S

@@ -17,7 +17,7 @@ from ..config import ConfigError, check_point_free, load_gains, load_map, load_s
 from ..link import LinkError, open_link, preflight
 from ..paths import resolve_config
 from .controller import Controller
-from .onconnect import PreflightRefused, check_uplink, preflight_on_connect
+from .onconnect import PreflightRefused, check_uplink, preflight_on_connect, settle_serial_streams
 from .outcome import Outcome, exit_code
 from .recorder import Recorder
 from .runner import Mission, MissionConfig
@@ -178,6 +178,7 @@ def run_fly(a, log) -> int:
         pre = preflight_on_connect(link, inp.vehicle, a.rate, "offboard fly", log, quiet=a.quiet)
         inp.vehicle = preflight.apply(inp.vehicle, pre)
         link.request_streams()
+        settled = settle_serial_streams(link, "offboard fly", log, quiet=a.quiet)
         ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust,
                          margin_m=safety_margin(a, inp.vehicle))
         cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=lockstep,
@@ -198,6 +199,7 @@ def run_fly(a, log) -> int:
             sys.stderr.write("\n")
         summary = _summary(report, inp, a, lockstep, wall, link)
         summary["preflight"] = pre.as_dict()
+        summary["streams_settled"] = settled
         summary["certificate"] = mission.certificate.summary()
         sp = getattr(mission.clock, "spinner", None)
         if sp is not None:      # lockstep's waits: spun (a core was free) or blocked at once

@@ -49,6 +49,21 @@ def preflight_on_connect(link, vehicle, rate_hz: float, prog: str, log=None, qui
     return rep
 
 
+def settle_serial_streams(link, prog: str, log=None, quiet: bool = False) -> dict | None:
+    """On a serial line, the mission starts once the state streams arrive at the rate asked (PX4
+    scales its streams to the line: the companion's come up as the ones it switched off go; a
+    mission started before would see its state stale). None on other links and backends."""
+    if getattr(link.url, "scheme", "") != "serial" or not hasattr(link, "wait_streams"):
+        return None
+    r = link.wait_streams()
+    if log is not None:
+        log("streams", **r)
+    if not r["settled"] and not quiet:
+        print(f"{prog}: warning: the state streams arrive at {r['hz']} Hz, below the asked "
+              f"{link.streams_asked} after {r['seconds']:g} s", file=sys.stderr)
+    return r
+
+
 def run_check(a) -> int:
     """`offboard check --connect URL`: the preflight alone. Prints one line per parameter, then the
     envelope; --json FILE writes the report. Exit 0 flyable, 13 refused, 3 no vehicle, 2 bad input."""

@@ -1,0 +1,228 @@
+"""Real PX4 v1.16 SITL over the links a vehicle has (issue 20): a serial port at 921600 and at
+57600 (PX4's own MAVLink module on a socat PTY, paced to the baud rate), MAVProxy as a router with
+a GCS taking over on its own port, the preflight's refusals with PX4 booted on the bad values
+(PX4_PARAM_*), PX4's rate limits obeyed, the daemon killed and restarted as its systemd unit
+would, and the TIMESYNC offset against PX4's ULog. Flights judged on SIH's truth (judge.py)."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from .conftest import ARTIFACTS, LAUNCHER, REPO, unavailable
+from .judge import Flight
+from .test_px4_forest import FAILSAFE_MODES, RADIUS_M, check_forest_flight, figures
+
+PX4_HEARTBEAT_S = 1.0
+COM_OF_LOSS_T_S = 1.0
+
+
+def _socat_missing():
+    from tests.link.serialrig import socat_missing
+    return socat_missing()
+
+
+def run_case(name: str, *args: str, env: dict | None = None, timeout_s: float = 300.0) -> Flight:
+    """One PX4 boot + one tests.px4.link_driver case; the recorded flight."""
+    if _socat_missing():
+        pytest.skip(_socat_missing())
+    out = ARTIFACTS / name
+    if out.exists():
+        import shutil
+        shutil.rmtree(out)
+    out.mkdir(parents=True)
+    cmd = [str(LAUNCHER), "--log-dir", str(out / "px4"), "--", sys.executable, "-m", "tests.px4.link_driver",
+           *args, "--out", str(out)]
+    with open(out / "driver.log", "w") as log:
+        p = subprocess.run(cmd, cwd=REPO, stdout=log, stderr=subprocess.STDOUT, timeout=timeout_s,
+                           env={**os.environ, **(env or {})})
+    assert p.returncode == 0, f"driver failed ({p.returncode}): {(out / 'driver.log').read_text()[-2000:]}"
+    return Flight.load(out)
+
+
+def _report(f: Flight, **kw) -> dict:
+    doc = {"case": f.meta["case"], **kw}
+    (f.out / "figures.json").write_text(json.dumps(doc, indent=1, default=float) + "\n")
+    print(json.dumps(doc, default=float))
+    return doc
+
+
+def _link_figures(f: Flight) -> dict:
+    lk = f.summary["link"]
+    return {k: lk.get(k) for k in ("baud", "rx_Bps", "tx_Bps", "rx_line_share", "tx_line_share", "messages_rx",
+                                   "crc_errors", "resync_skips", "tx_frames_dropped", "state_source",
+                                   "streams_asked_hz", "streams_switched_off")} | {
+        "state_hz_arrived": {k: lk["messages_rx_hz"].get(k) for k in lk["streams_asked_hz"]},
+        "line": f.meta.get("line")}
+
+
+def timesync_vs_ulog(f: Flight) -> dict:
+    """The companion's TIMESYNC offset against PX4's own (the ULog's timesync_status, which PX4
+    estimates from the companion's answers to its requests), and the setpoints' transit: each
+    body-rate setpoint in the companion's log (its send tick, mapped to PX4 time) matched by value
+    to PX4's vehicle_rates_setpoint (stamped when PX4 received it)."""
+    import csv
+
+    from pyulog import ULog
+    ulgs = sorted((f.out / "px4").glob("*.ulg"), key=lambda p: p.stat().st_mtime)
+    u = ULog(str(ulgs[-1]), ["timesync_status", "vehicle_rates_setpoint"])
+    ts = next(d for d in u.data_list if d.name == "timesync_status").data
+    ours = f.summary["link"]["timesync"]
+    t_ref, off0, skew = ours["t_ref_s"], ours["offset_ns"] / 1e3, ours["skew_ppm"] * 1e-6      # us
+    # PX4's samples while our fit holds (its last 30 s), after PX4's own filter settled (10 s)
+    px4_t = ts["timestamp"].astype(float)
+    comp_t = (px4_t - off0) * 1e-6                          # companion seconds, near enough for the line
+    ours_at = off0 + skew * (comp_t - t_ref) * 1e6
+    m = (comp_t > t_ref - 25.0) & (px4_t > px4_t[0] + 10e6) & (ts["estimated_offset"] != 0)
+    diff_us = ts["estimated_offset"][m].astype(float) - ours_at[m]
+    rows = list(csv.DictReader(open(f.out / "companion_log.csv")))
+    sp = next(d for d in u.data_list if d.name == "vehicle_rates_setpoint").data
+    key = lambda r, p, y: (np.float32(r).tobytes(), np.float32(p).tobytes(), np.float32(y).tobytes())  # noqa: E731
+    px4_by = {}
+    for T, r, p, y in zip(sp["timestamp"], sp["roll"], sp["pitch"], sp["yaw"]):
+        px4_by.setdefault(key(r, p, y), float(T))
+    lags = []
+    for row in rows:
+        if row["phase"] not in ("climb", "fly"):
+            continue
+        k = key(float(row["wx_sp"]), float(row["wy_sp"]), float(row["wz_sp"]))
+        if k in px4_by:
+            t = float(row["t"])
+            lags.append(px4_by[k] - (t * 1e6 + off0 + skew * (t - t_ref) * 1e6))
+    lags = np.array(lags) / 1e3
+    return {"offset_s": round(off0 / 1e6, 6), "skew_ppm": ours["skew_ppm"], "rtt_ms": ours["rtt_ms"],
+            "px4_requests_answered": ours["px4_requests_answered"], "px4_samples_compared": int(m.sum()),
+            "vs_px4_estimate_ms": {"median": round(float(np.median(diff_us)) / 1e3, 3),
+                                   "max_abs": round(float(np.abs(diff_us).max()) / 1e3, 3)} if m.any() else None,
+            "setpoints_matched": len(lags), "setpoints_logged": sum(r["phase"] in ("climb", "fly") for r in rows),
+            "transit_ms": {"p5": round(float(np.percentile(lags, 5)), 3), "median": round(float(np.median(lags)), 3),
+                           "p95": round(float(np.percentile(lags, 95)), 3)} if len(lags) else None}
+
+
+def test_forest_over_a_921600_serial_link_and_timesync_against_the_ulog():
+    f = run_case("serial_921600", "--case", "serial", "--baud", "921600", "--seed", "3")
+    check_forest_flight(f)
+    lk = f.summary["link"]
+    tsync = timesync_vs_ulog(f)
+    doc = _report(f, flight=figures(f), link=_link_figures(f), timesync=tsync)
+    assert lk["scheme"] == "serial" and lk["baud"] == 921600 and lk["state_source"] == "odometry"
+    assert lk["crc_errors"] == 0 and lk["tx_frames_dropped"] == 0
+    assert lk["messages_rx_hz"]["ODOMETRY"] >= 0.8 * lk["streams_asked_hz"]["ODOMETRY"], doc["link"]
+    assert lk["rx_line_share"] <= 0.55, doc["link"]            # PX4 keeps to baud/20 on a serial port
+    # TIMESYNC: our offset is PX4's own estimate of it, within a few ms (half a round trip)
+    assert tsync["px4_requests_answered"] > 50 and tsync["px4_samples_compared"] >= 3, tsync
+    assert tsync["vs_px4_estimate_ms"]["max_abs"] <= 5.0, tsync
+    # each setpoint reached PX4 after it was sent (on PX4's clock, through the offset), and soon
+    assert tsync["setpoints_matched"] >= 0.8 * tsync["setpoints_logged"], tsync
+    assert -2.0 <= tsync["transit_ms"]["p5"] and tsync["transit_ms"]["p95"] <= 25.0, tsync
+
+
+def test_forest_over_a_57600_serial_link_with_telemetry_reduced_to_fit():
+    f = run_case("serial_57600", "--case", "serial", "--baud", "57600", "--seed", "4", "--extra=--rate 50")
+    check_forest_flight(f)
+    lk = f.summary["link"]
+    doc = _report(f, flight=figures(f), link=_link_figures(f))
+    assert lk["state_source"] == "local_position+attitude" and lk["baud"] == 57600
+    asked = lk["streams_asked_hz"]["LOCAL_POSITION_NED"]
+    assert lk["messages_rx_hz"]["LOCAL_POSITION_NED"] >= 0.7 * asked, doc["link"]
+    assert lk["messages_rx_hz"]["ATTITUDE_QUATERNION"] >= 0.7 * asked, doc["link"]
+    assert "ATTITUDE" in lk["streams_switched_off"], doc["link"]
+    assert lk["tx_line_share"] <= 0.6 and lk["tx_frames_dropped"] == 0, doc["link"]
+
+
+def test_a_gcs_takes_over_through_mavproxy_within_one_heartbeat():
+    f = run_case("router_takeover", "--case", "router", "--seed", "5")
+    t_act = f.meta["t_action"]
+    t_seen = next(e["t_rx"] for e in f.events if e.get("event") == "outcome")
+    hb = np.array(f.meta["router_gcs"]["heartbeats"])
+    streaming = hb[(hb > f.meta["t_fly"]) & (hb < t_act)]
+    gaps = np.diff(streaming) if len(streaming) > 1 else np.array([np.inf])
+    hold = next(((t, m) for t, m, _ in f.gcs["modes"] if t > t_act and m != "OFFBOARD"), None)
+    doc = _report(f, companion_saw_s=t_seen - t_act, gcs_heartbeats_while_streaming=len(streaming),
+                  gcs_heartbeat_gap_max_s=float(gaps.max()), px4_mode=hold[1] if hold else None,
+                  outcome=f.summary["outcome"], id_clash=f.summary["link"]["id_clash"],
+                  truth_min_clearance_m=float(f.clearances()[f.airborne() & f.window(None, t_act)].min()))
+    assert f.summary["outcome"] == "pilot_override" and f.summary["exit_code"] == 7
+    assert hold is not None and hold[1] == "AUTO.LOITER", f.gcs["modes"]
+    assert doc["companion_saw_s"] <= PX4_HEARTBEAT_S + 0.3, doc        # one PX4 heartbeat period
+    assert len(streaming) >= 3 and doc["gcs_heartbeat_gap_max_s"] <= 1.5, doc   # the GCS kept its link
+    assert doc["id_clash"] is None
+    assert doc["truth_min_clearance_m"] > RADIUS_M
+    assert f.setpoints_ok()
+
+
+@pytest.mark.parametrize("params, refused, words", [
+    ({"COM_OBL_RC_ACT": "7"}, "COM_OBL_RC_ACT", "Disarm"),
+    ({"COM_OBL_RC_ACT": "2", "COM_RC_IN_MODE": "4"}, "COM_OBL_RC_ACT", "stick input disabled"),
+    ({"COM_OF_LOSS_T": "10"}, "COM_OF_LOSS_T", "for 10 s"),
+    ({"MC_PITCHRATE_MAX": "0"}, "MC_PITCHRATE_MAX", "no rate"),
+])
+def test_preflight_refuses_px4_booted_on_a_bad_value(params, refused, words):
+    name = "preflight_" + "_".join(f"{k}{v}" for k, v in params.items())
+    out = ARTIFACTS / name
+    out.mkdir(parents=True, exist_ok=True)
+    cmd = [str(LAUNCHER), "--", sys.executable, "-m", "offboard", "check", "--connect", "udpin://127.0.0.1:14540",
+           "--json", str(out / "check.json")]
+    p = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=120,
+                       env={**os.environ, **{f"PX4_PARAM_{k}": v for k, v in params.items()}})
+    (out / "check.txt").write_text(p.stdout + p.stderr)
+    print(p.stdout)
+    assert p.returncode == 13, p.stdout + p.stderr
+    doc = json.loads((out / "check.json").read_text())
+    assert {f["param"] for f in doc["findings"] if f["level"] == "refuse"} == {refused}, doc["findings"]
+    line = next(x for x in p.stdout.splitlines() if x.startswith(f"REFUSE {refused} = "))
+    assert words in line, line
+    for k, v in params.items():                     # PX4 really was on the bad value
+        assert float(doc["values"][k]) == float(v), doc["values"]
+
+
+def test_the_commands_obey_px4s_rate_limits_set_low_at_boot():
+    """MC_ROLLRATE_MAX = MC_PITCHRATE_MAX = 60 deg/s at boot: the companion flies with PX4's limits
+    (not the vehicle file's 220 deg/s) and every setpoint PX4 received keeps to them."""
+    from .conftest import fly
+    f = fly("rate_limits_60", "forest", seed=6, env={"PX4_PARAM_MC_ROLLRATE_MAX": "60",
+                                                    "PX4_PARAM_MC_PITCHRATE_MAX": "60"})
+    lim = math.radians(60.0)
+    pre = f.summary["preflight"]
+    sent = np.abs(f.setpoints[:, 2:5]).max(axis=0)
+    doc = _report(f, flight=figures(f), envelope=pre["rate_max_radps"], source=pre["envelope_source"],
+                  max_rate_sent_radps=sent.tolist(), rate_saturated_ticks=f.summary["rate_saturated_ticks"])
+    assert pre["rate_max_radps"][:2] == pytest.approx([lim, lim], abs=1e-5)
+    assert pre["envelope_source"]["rate_max_radps"] == "PX4 MC_*RATE_MAX"
+    assert sent[0] <= lim + 1e-5 and sent[1] <= lim + 1e-5, doc
+    assert f.setpoints_ok(rate_max=(lim, lim, math.radians(200.0)))
+    assert f.summary["outcome"] == "reached", f.summary["reason"]
+    assert doc["flight"]["truth_min_clearance_m"] > RADIUS_M
+
+
+def test_the_daemon_killed_mid_flight_and_restarted_by_its_unit():
+    f = run_case("service_restart", "--case", "restart", "--seed", "7")
+    t_kill = f.meta["t_action"]
+    last_sp = float(f.setpoints[f.setpoints[:, 0] < f.meta["t_restart"], 0].max())
+    fs = next(((t, m, armed) for t, m, armed in f.gcs["modes"] if t > t_kill and m != "OFFBOARD"), None)
+    st = f.meta["first_status"]["status"]
+    after = f.meta["status_after"]["status"]
+    modes_after = [m for t, m, _ in f.gcs["modes"] if t > t_kill]
+    doc = _report(f, killed_rc=f.meta["killed_rc"], failsafe_mode=fs[1] if fs else None,
+                  failsafe_after_last_setpoint_s=(fs[0] - last_sp) if fs else None,
+                  restart_to_first_status_s=f.meta["t_first_status"] - f.meta["t_restart"],
+                  first_status={k: st.get(k) for k in ("phase", "mode", "armed", "landed_state", "position", "link")},
+                  status_after={k: after.get(k) for k in ("phase", "mode", "armed", "landed_state")},
+                  modes_after_kill=modes_after, setpoints_after_restart=f.meta["setpoints_after_restart"])
+    assert f.meta["killed_rc"] == -9                  # a crash: Restart=on-failure restarts it
+    assert fs is not None and fs[1] in FAILSAFE_MODES | {"AUTO.LOITER"}, f.gcs["modes"]
+    assert COM_OF_LOSS_T_S - 0.2 <= doc["failsafe_after_last_setpoint_s"] <= COM_OF_LOSS_T_S + PX4_HEARTBEAT_S + 0.3
+    # the first status after the restart is the vehicle as it is, and the daemon stays out of it
+    assert st["link"] is True and st["phase"] == "idle" and st["mode"] != "OFFBOARD", st
+    assert st["position"] is not None and st["landed_state"] in ("in_air", "landing", "on_ground"), st
+    assert "OFFBOARD" not in modes_after and doc["setpoints_after_restart"] == 0, doc
+    assert after["phase"] == "idle", after
+
+
+if unavailable() is None and _socat_missing():
+    pytestmark = pytest.mark.skip(reason=_socat_missing())
