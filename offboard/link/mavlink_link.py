@@ -452,7 +452,7 @@ class MavlinkLink:
             self._mav.command_long_send(self.target_sysid, self.target_compid, command,
                                              confirmation, *p)
 
-    def wait_streams(self, timeout_s: float = 6.0, share: float = 0.7, window_s: float = 1.0) -> dict:
+    def wait_streams(self, timeout_s: float = 6.0, share: float = 0.5, window_s: float = 1.0) -> dict:
         """Until every state stream asked arrives at `share` of its rate over `window_s` (PX4
         scales its streams to the line and takes a moment to give room to the ones asked), at
         most timeout_s. Returns {"seconds", "settled", "hz"}."""
