@@ -46,6 +46,7 @@ TYPE_MASK_BODY_RATES = mavlink.ATTITUDE_TARGET_TYPEMASK_ATTITUDE_IGNORE   # 128
 COMPANION_LINK_ID = 3            # MAVLink 2 signing link id of the companion's stream
 TIMESYNC_PERIOD_S = 1.0          # the companion's TIMESYNC requests (the first few faster)
 TIMESYNC_KEEP = 30               # the offset: a line through the last 30 samples (TimeSync)
+TIMESYNC_HISTORY = 7200          # every sample of the first 2 hours goes in the summary
 _INT_PARAM_TYPES = {mavlink.MAV_PARAM_TYPE_UINT8: "<B", mavlink.MAV_PARAM_TYPE_INT8: "<b",
                     mavlink.MAV_PARAM_TYPE_UINT16: "<H", mavlink.MAV_PARAM_TYPE_INT16: "<h",
                     mavlink.MAV_PARAM_TYPE_UINT32: "<I", mavlink.MAV_PARAM_TYPE_INT32: "<i"}
@@ -68,10 +69,14 @@ class TimeSync:
     estimate is a line through the last TIMESYNC_KEEP samples whose round trip is near the
     shortest: offset(t) = offset_ns + skew * (t - t_ref). PX4's own requests are answered with our
     time, so PX4 estimates the same offset itself (its ULog's timesync_status.estimated_offset, us).
-    A companion log row at monotonic time t (s) is at PX4 time t * 1e6 + offset(t) / 1000 us."""
+    A companion log row at monotonic time t (s) is at PX4 time t * 1e6 + offset(t) / 1000 us, with
+    offset(t) the line near the end, or over a whole flight interpolated in `history` (every
+    sample: t_s, offset_ns, rtt_ns; take those of short round trip).
+    """
 
     def __init__(self):
-        self.samples: list[tuple[int, int, int]] = []    # (t_rx_ns, rtt_ns, offset_ns)
+        self.samples: list[tuple[int, int, int]] = []    # (t_rx_ns, rtt_ns, offset_ns), the last TIMESYNC_KEEP
+        self.history: list[tuple[int, int, int]] = []    # every sample (at most TIMESYNC_HISTORY)
         self.answered = 0
         self.sent = 0
         self._next = 0.0
@@ -89,6 +94,8 @@ class TimeSync:
             return
         self.samples.append((t_rx_ns, rtt, int(tc1 - (ts1 + t_rx_ns) // 2)))
         del self.samples[:-TIMESYNC_KEEP]
+        if len(self.history) < TIMESYNC_HISTORY:
+            self.history.append(self.samples[-1])
 
     def fit(self):
         """(t_ref_ns, offset_ns at t_ref, skew, rtt_ns used) or None."""
@@ -121,7 +128,8 @@ class TimeSync:
         return {"offset_ns": off, "t_ref_s": round(t_ref * 1e-9, 6), "skew_ppm": round(skew * 1e6, 1),
                 "rtt_ms": round(rtt / 1e6, 3), "rtt_min_ms": round(rtts[0] / 1e6, 3),
                 "samples": len(self.samples), "requests_sent": self.sent, "px4_requests_answered": self.answered,
-                "clock": "companion CLOCK_MONOTONIC; PX4 time (ns) = t + offset_ns + skew_ppm * 1e-6 * (t - t_ref)"}
+                "clock": "companion CLOCK_MONOTONIC; PX4 time (ns) = t + offset_ns + skew_ppm * 1e-6 * (t - t_ref)",
+                "history": [[round(t * 1e-9, 6), o, r] for t, r, o in self.history]}   # [t_s, offset_ns, rtt_ns]
 
 
 @dataclass(frozen=True)

@@ -61,6 +61,15 @@ def _link_figures(f: Flight) -> dict:
         "line": f.meta.get("line")}
 
 
+def offset_at(timesync: dict, t_s) -> np.ndarray:
+    """PX4 minus companion (us) at companion times t_s: the summary's TIMESYNC history, samples of
+    round trip within 1.5x (or 1 ms) of the shortest, interpolated (the SITL clock's rate wanders
+    with the simulation's)."""
+    h = np.array(timesync["history"], float)
+    good = h[h[:, 2] <= max(1.5 * h[:, 2].min(), h[:, 2].min() + 1e6)]
+    return np.interp(np.asarray(t_s, float), good[:, 0], good[:, 1]) / 1e3
+
+
 def timesync_vs_ulog(f: Flight) -> dict:
     """The companion's TIMESYNC offset against PX4's own (the ULog's timesync_status, which PX4
     estimates from the companion's answers to its requests), and the setpoints' transit: each
@@ -77,29 +86,31 @@ def timesync_vs_ulog(f: Flight) -> dict:
     # PX4's samples while our fit holds (its last 30 s), after PX4's own filter settled (10 s)
     px4_t = ts["timestamp"].astype(float)
     comp_t = (px4_t - off0) * 1e-6                          # companion seconds, near enough for the line
-    ours_at = off0 + skew * (comp_t - t_ref) * 1e6
-    m = (comp_t > t_ref - 25.0) & (px4_t > px4_t[0] + 10e6) & (ts["estimated_offset"] != 0)
+    ours_at = offset_at(ours, comp_t)
+    h0 = ours["history"][0][0]
+    m = (comp_t > h0) & (comp_t < t_ref) & (px4_t > px4_t[0] + 10e6) & (ts["estimated_offset"] != 0)
     diff_us = ts["estimated_offset"][m].astype(float) - ours_at[m]
-    rows = list(csv.DictReader(open(f.out / "companion_log.csv")))
+    rows = [r for r in csv.DictReader(open(f.out / "companion_log.csv")) if r["phase"] in ("climb", "fly")]
+    t = np.array([float(r["t"]) for r in rows])
+    w = np.array([[float(r["wx_sp"]), float(r["wy_sp"]), float(r["wz_sp"])] for r in rows])
+    t_px4 = t * 1e6 + offset_at(ours, t)                           # each row's send tick on PX4's clock, us
     sp = next(d for d in u.data_list if d.name == "vehicle_rates_setpoint").data
-    key = lambda r, p, y: (np.float32(r).tobytes(), np.float32(p).tobytes(), np.float32(y).tobytes())  # noqa: E731
-    px4_by = {}
-    for T, r, p, y in zip(sp["timestamp"], sp["roll"], sp["pitch"], sp["yaw"]):
-        px4_by.setdefault(key(r, p, y), float(T))
     lags = []
-    for row in rows:
-        if row["phase"] not in ("climb", "fly"):
+    for T, r, p, y in zip(sp["timestamp"].astype(float), sp["roll"], sp["pitch"], sp["yaw"]):
+        lo, hi = np.searchsorted(t_px4, [T - 100e3, T + 20e3])   # sent up to 100 ms before (20 after: clock error)
+        if hi <= lo:
             continue
-        k = key(float(row["wx_sp"]), float(row["wy_sp"]), float(row["wz_sp"]))
-        if k in px4_by:
-            t = float(row["t"])
-            lags.append(px4_by[k] - (t * 1e6 + off0 + skew * (t - t_ref) * 1e6))
+        d = np.abs(w[lo:hi] - np.array([r, p, y])).max(axis=1)
+        k = int(np.argmin(d))
+        if d[k] <= 1e-5 * max(1e-3, float(np.abs(w[lo + k]).max())):   # the log keeps 6 significant digits
+            lags.append(T - t_px4[lo + k])
     lags = np.array(lags) / 1e3
+    n_px4 = int(((sp["timestamp"] >= t_px4[0]) & (sp["timestamp"] <= t_px4[-1])).sum()) if len(t_px4) else 0
     return {"offset_s": round(off0 / 1e6, 6), "skew_ppm": ours["skew_ppm"], "rtt_ms": ours["rtt_ms"],
             "px4_requests_answered": ours["px4_requests_answered"], "px4_samples_compared": int(m.sum()),
             "vs_px4_estimate_ms": {"median": round(float(np.median(diff_us)) / 1e3, 3),
                                    "max_abs": round(float(np.abs(diff_us).max()) / 1e3, 3)} if m.any() else None,
-            "setpoints_matched": len(lags), "setpoints_logged": sum(r["phase"] in ("climb", "fly") for r in rows),
+            "setpoints_matched": len(lags), "setpoints_logged": len(rows), "px4_rate_samples": n_px4,
             "transit_ms": {"p5": round(float(np.percentile(lags, 5)), 3), "median": round(float(np.median(lags)), 3),
                            "p95": round(float(np.percentile(lags, 95)), 3)} if len(lags) else None}
 
@@ -118,7 +129,7 @@ def test_forest_over_a_921600_serial_link_and_timesync_against_the_ulog():
     assert tsync["px4_requests_answered"] > 50 and tsync["px4_samples_compared"] >= 3, tsync
     assert tsync["vs_px4_estimate_ms"]["max_abs"] <= 5.0, tsync
     # each setpoint reached PX4 after it was sent (on PX4's clock, through the offset), and soon
-    assert tsync["setpoints_matched"] >= 0.8 * tsync["setpoints_logged"], tsync
+    assert tsync["setpoints_matched"] >= 0.5 * tsync["px4_rate_samples"], tsync
     assert -2.0 <= tsync["transit_ms"]["p5"] and tsync["transit_ms"]["p95"] <= 25.0, tsync
 
 
