@@ -82,8 +82,8 @@ def timesync_vs_ulog(f: Flight) -> dict:
     u = ULog(str(ulgs[-1]), ["timesync_status", "vehicle_rates_setpoint"])
     ts = next(d for d in u.data_list if d.name == "timesync_status").data
     ours = f.summary["link"]["timesync"]
-    t_ref, off0, skew = ours["t_ref_s"], ours["offset_ns"] / 1e3, ours["skew_ppm"] * 1e-6      # us
-    # PX4's samples while our fit holds (its last 30 s), after PX4's own filter settled (10 s)
+    t_ref, off0 = ours["t_ref_s"], ours["offset_ns"] / 1e3      # s, us
+    # PX4's samples within our history, after PX4's own filter settled (10 s)
     px4_t = ts["timestamp"].astype(float)
     comp_t = (px4_t - off0) * 1e-6                          # companion seconds, near enough for the line
     ours_at = offset_at(ours, comp_t)
