@@ -26,6 +26,7 @@ UPLINK_WARN, UPLINK_REFUSE = 0.5, 0.8     # setpoint stream as a share of the li
 # (SET_MESSAGE_INTERVAL -1), once. A GCS sharing this very line through a router loses them too:
 # give it its own port.
 TRIM_ARRIVED, TRIM_RX_SHARE, TRIM_MIN_HZ, TRIM_AT_ASK = 0.8, 0.7, 0.9, 0.9
+ASK_MORE_MAX = 2.0        # then, still short of the target with room on the line: ask up to 2x it
 USED = frozenset({"HEARTBEAT", "ODOMETRY", "LOCAL_POSITION_NED", "ATTITUDE_QUATERNION", "EXTENDED_SYS_STATE",
                   "COMMAND_ACK", "EVENT", "CURRENT_EVENT_SEQUENCE", "RESPONSE_EVENT_ERROR", "STATUSTEXT",
                   "TIMESYNC", "PARAM_VALUE", "SYS_STATUS"})

@@ -215,6 +215,7 @@ class MavlinkLink:
         rx, tx = self._conn.byte_counts()
         errs = dict(self._conn.line_errors)
         doc = {"scheme": self.url.scheme, "seconds": round(secs, 2), "bytes_rx": rx, "bytes_tx": tx,
+               "state_hz_target": round(self.budget.state_hz, 2),
                "rx_Bps": round(rx / secs, 1), "tx_Bps": round(tx / secs, 1),
                "messages_rx": sum(self.rx_counts.values()),
                "messages_rx_hz": {k: round(v / secs, 2) for k, v in sorted(self.rx_counts.items())},
@@ -515,7 +516,27 @@ class MavlinkLink:
         if "__bytes" not in counts:
             return                      # the first second only sets the counters
         used = link_budget.USED if self._use_odometry else link_budget.USED - {"ODOMETRY"}
-        self._switch_off(link_budget.to_trim(rates, self.streams_asked, rates, rx_Bps, self.budget.line_Bps, used))
+        trim = [n for n in link_budget.to_trim(rates, self.streams_asked, rates, rx_Bps, self.budget.line_Bps, used)
+                if n not in self.streams_switched_off]
+        if trim:
+            self._switch_off(trim)
+        else:
+            self._ask_more(rates, rx_Bps)
+
+    def _ask_more(self, rates: dict, rx_Bps: float) -> None:
+        """PX4 scales every stream by one multiplier (bandwidth, and its TX errors: on a 57600 port
+        it gave ~65 % of what was asked with half its data rate unused): when the state still
+        arrives below budget.TRIM_ARRIVED of its target and PX4 sends less than its data rate
+        allows, ask proportionally more, up to budget.ASK_MORE_MAX of the target."""
+        target = self.budget.state_hz
+        for name in [n for n in ("ODOMETRY", "LOCAL_POSITION_NED", "ATTITUDE_QUATERNION") if n in self.streams_asked]:
+            got, asked = rates.get(name, 0.0), self.streams_asked[name]
+            if got <= 0 or got >= link_budget.TRIM_ARRIVED * target or rx_Bps > 0.8 * self.budget.px4_rate_Bps:
+                continue
+            hz = round(min(link_budget.ASK_MORE_MAX * target, asked * target / got), 2)
+            if hz > asked * 1.05:
+                self.streams_asked[name] = hz
+                self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, link_budget.MSG_IDS[name], 1e6 / hz)
 
     def default_streams(self) -> dict[int, float]:
         """The telemetry asked for: ODOMETRY at the state rate, or (a serial line without room for

@@ -58,6 +58,7 @@ def _link_figures(f: Flight) -> dict:
                                    "crc_errors", "resync_skips", "tx_frames_dropped", "state_source",
                                    "streams_asked_hz", "streams_switched_off")} | {
         "state_hz_arrived": {k: lk["messages_rx_hz"].get(k) for k in lk["streams_asked_hz"]},
+        "state_hz_target": lk.get("state_hz_target"),
         "line": f.meta.get("line")}
 
 
@@ -90,6 +91,8 @@ def timesync_vs_ulog(f: Flight) -> dict:
     h0 = ours["history"][0][0]
     m = (comp_t > h0) & (comp_t < t_ref) & (px4_t > px4_t[0] + 10e6) & (ts["estimated_offset"] != 0)
     diff_us = ts["estimated_offset"][m].astype(float) - ours_at[m]
+    short = m & (ts["round_trip_time"] <= 2000)
+    diff_obs_us = ts["observed_offset"][short].astype(float) - ours_at[short]
     rows = [r for r in csv.DictReader(open(f.out / "companion_log.csv")) if r["phase"] in ("climb", "fly")]
     t = np.array([float(r["t"]) for r in rows])
     w = np.array([[float(r["wx_sp"]), float(r["wy_sp"]), float(r["wz_sp"])] for r in rows])
@@ -110,6 +113,8 @@ def timesync_vs_ulog(f: Flight) -> dict:
             "px4_requests_answered": ours["px4_requests_answered"], "px4_samples_compared": int(m.sum()),
             "vs_px4_estimate_ms": {"median": round(float(np.median(diff_us)) / 1e3, 3),
                                    "max_abs": round(float(np.abs(diff_us).max()) / 1e3, 3)} if m.any() else None,
+            "vs_px4_observed_ms": {"n": int(short.sum()), "median": round(float(np.median(diff_obs_us)) / 1e3, 3),
+                                   "max_abs": round(float(np.abs(diff_obs_us).max()) / 1e3, 3)} if short.any() else None,
             "setpoints_matched": len(lags), "setpoints_logged": len(rows), "px4_rate_samples": n_px4,
             "transit_ms": {"p5": round(float(np.percentile(lags, 5)), 3), "median": round(float(np.median(lags)), 3),
                            "p95": round(float(np.percentile(lags, 95)), 3)} if len(lags) else None}
@@ -125,12 +130,14 @@ def test_forest_over_a_921600_serial_link_and_timesync_against_the_ulog():
     assert lk["crc_errors"] == 0 and lk["tx_frames_dropped"] == 0
     assert lk["messages_rx_hz"]["ODOMETRY"] >= 0.8 * lk["streams_asked_hz"]["ODOMETRY"], doc["link"]
     assert lk["rx_line_share"] <= 0.55, doc["link"]            # PX4 keeps to baud/20 on a serial port
-    # TIMESYNC: our offset is PX4's own estimate of it, within a few ms (half a round trip)
+    # TIMESYNC: our offset is PX4's own estimate of it (from our answers to its requests) to within
+    # ~1 ms in the median; single samples spread by SITL's clock, which advances in SIH's 4 ms steps
     assert tsync["px4_requests_answered"] > 50 and tsync["px4_samples_compared"] >= 3, tsync
-    assert tsync["vs_px4_estimate_ms"]["max_abs"] <= 5.0, tsync
-    # each setpoint reached PX4 after it was sent (on PX4's clock, through the offset), and soon
-    assert tsync["setpoints_matched"] >= 0.5 * tsync["px4_rate_samples"], tsync
-    assert -2.0 <= tsync["transit_ms"]["p5"] and tsync["transit_ms"]["p95"] <= 25.0, tsync
+    assert abs(tsync["vs_px4_estimate_ms"]["median"]) <= 2.0 and tsync["vs_px4_estimate_ms"]["max_abs"] <= 10.0, tsync
+    # each setpoint PX4 logged is one the companion sent, found on PX4's clock through the offset
+    assert tsync["setpoints_matched"] >= 0.9 * tsync["px4_rate_samples"], tsync
+    assert -10.0 <= tsync["transit_ms"]["p5"] and tsync["transit_ms"]["p95"] <= 25.0, tsync
+    assert -3.0 <= tsync["transit_ms"]["median"] <= 10.0, tsync
 
 
 def test_forest_over_a_57600_serial_link_with_telemetry_reduced_to_fit():
@@ -140,16 +147,25 @@ def test_forest_over_a_57600_serial_link_with_telemetry_reduced_to_fit():
     doc = _report(f, flight=figures(f), link=_link_figures(f))
     assert lk["state_source"] == "local_position+attitude" and lk["baud"] == 57600
     asked = lk["streams_asked_hz"]["LOCAL_POSITION_NED"]
-    # PX4 scales its streams on the port (its rate multiplier): ~10 Hz of the 17 asked came, and the
-    # state is never older than the companion's 0.5 s staleness bound
-    assert lk["messages_rx_hz"]["LOCAL_POSITION_NED"] >= 0.5 * asked, doc["link"]
-    assert lk["messages_rx_hz"]["ATTITUDE_QUATERNION"] >= 0.5 * asked, doc["link"]
+    # PX4 scales its streams on the port by one multiplier (~0.65 here with half its data rate
+    # unused): the companion asked more until the state came at most of its target
+    target = lk["state_hz_target"]
+    assert 15 <= target <= 20 and asked >= target, doc["link"]
+    assert lk["messages_rx_hz"]["LOCAL_POSITION_NED"] >= 0.6 * target, doc["link"]
+    assert lk["messages_rx_hz"]["ATTITUDE_QUATERNION"] >= 0.6 * target, doc["link"]
     assert "ATTITUDE" in lk["streams_switched_off"], doc["link"]
     assert lk["tx_line_share"] <= 0.6 and lk["tx_frames_dropped"] == 0, doc["link"]
 
 
-def test_a_gcs_takes_over_through_mavproxy_within_one_heartbeat():
-    f = run_case("router_takeover", "--case", "router", "--seed", "5")
+def test_through_mavproxy_with_px4s_rate_limits_set_low_a_gcs_takes_over_within_one_heartbeat():
+    """MAVProxy routes PX4's offboard link to the companion and to a GCS on its own port; PX4 is
+    booted with MC_ROLLRATE_MAX = MC_PITCHRATE_MAX = 60 deg/s, and the companion's commands obey
+    them (not the vehicle file's 220); the GCS selects Hold mid-flight."""
+    f = run_case("router_takeover", "--case", "router", "--seed", "5",
+                 env={"PX4_PARAM_MC_ROLLRATE_MAX": "60", "PX4_PARAM_MC_PITCHRATE_MAX": "60"})
+    lim = math.radians(60.0)
+    pre = f.summary["preflight"]
+    sent = np.abs(f.setpoints[:, 2:5]).max(axis=0)
     t_act = f.meta["t_action"]
     t_seen = next(e["t_rx"] for e in f.events if e.get("event") == "outcome")
     hb = np.array(f.meta["router_gcs"]["heartbeats"])
@@ -159,6 +175,8 @@ def test_a_gcs_takes_over_through_mavproxy_within_one_heartbeat():
     doc = _report(f, companion_saw_s=t_seen - t_act, gcs_heartbeats_while_streaming=len(streaming),
                   gcs_heartbeat_gap_max_s=float(gaps.max()), px4_mode=hold[1] if hold else None,
                   outcome=f.summary["outcome"], id_clash=f.summary["link"]["id_clash"],
+                  envelope=pre["rate_max_radps"], envelope_source=pre["envelope_source"],
+                  max_rate_sent_radps=sent.tolist(), rate_saturated_ticks=f.summary["rate_saturated_ticks"],
                   truth_min_clearance_m=float(f.clearances()[f.airborne() & f.window(None, t_act)].min()))
     assert f.summary["outcome"] == "pilot_override" and f.summary["exit_code"] == 7
     assert hold is not None and hold[1] == "AUTO.LOITER", f.gcs["modes"]
@@ -166,51 +184,42 @@ def test_a_gcs_takes_over_through_mavproxy_within_one_heartbeat():
     assert len(streaming) >= 3 and doc["gcs_heartbeat_gap_max_s"] <= 1.5, doc   # the GCS kept its link
     assert doc["id_clash"] is None
     assert doc["truth_min_clearance_m"] > RADIUS_M
-    assert f.setpoints_ok()
+    assert pre["rate_max_radps"][:2] == pytest.approx([lim, lim], abs=1e-5)
+    assert pre["envelope_source"]["rate_max_radps"] == "PX4 MC_*RATE_MAX"
+    assert sent[0] <= lim + 1e-5 and sent[1] <= lim + 1e-5, doc          # PX4 itself would not clamp them
+    assert f.setpoints_ok(rate_max=(lim, lim, math.radians(200.0)))
 
 
-@pytest.mark.parametrize("params, refused, words", [
-    ({"COM_OBL_RC_ACT": "7"}, "COM_OBL_RC_ACT", "Disarm"),
-    ({"COM_OBL_RC_ACT": "2", "COM_RC_IN_MODE": "4"}, "COM_OBL_RC_ACT", "stick input disabled"),
-    ({"COM_OF_LOSS_T": "10"}, "COM_OF_LOSS_T", "for 10 s"),
-    ({"MC_PITCHRATE_MAX": "0"}, "MC_PITCHRATE_MAX", "no rate"),
-])
-def test_preflight_refuses_px4_booted_on_a_bad_value(params, refused, words):
-    name = "preflight_" + "_".join(f"{k}{v}" for k, v in params.items())
+# PX4 booted on the bad values (PX4_PARAM_* at boot); COM_OF_LOSS_T through PX4's shell right after
+# boot, because PX4 SITL's rcS sets it (to the speed factor) after reading PX4_PARAM_*.
+@pytest.mark.parametrize("boot, shell, refused", [
+    ({"COM_OBL_RC_ACT": "7", "MC_PITCHRATE_MAX": "0", "MPC_TILTMAX_AIR": "95"}, {},
+     {"COM_OBL_RC_ACT": "Disarm", "MC_PITCHRATE_MAX": "no rate", "MPC_TILTMAX_AIR": "outside 5..89"}),
+    ({"COM_OBL_RC_ACT": "2", "COM_RC_IN_MODE": "4"}, {"COM_OF_LOSS_T": "10"},
+     {"COM_OBL_RC_ACT": "stick input disabled", "COM_OF_LOSS_T": "for 10 s"}),
+    ({"COM_OBL_RC_ACT": "9"}, {"COM_OF_LOSS_T": "0.02"},
+     {"COM_OBL_RC_ACT": "not one of PX4's", "COM_OF_LOSS_T": "between setpoints"}),
+    ({"COM_OBL_RC_ACT": "6"}, {}, {"COM_OBL_RC_ACT": "Terminate"}),
+], ids=["disarm-norate-tilt", "stabilized-norc-longloss", "unknown-action-shortloss", "terminate"])
+def test_preflight_refuses_px4_booted_on_bad_values(boot, shell, refused):
+    name = "preflight_" + "_".join(f"{k}{v}" for k, v in {**boot, **shell}.items())
     out = ARTIFACTS / name
     out.mkdir(parents=True, exist_ok=True)
-    cmd = [str(LAUNCHER), "--", sys.executable, "-m", "offboard", "check", "--connect", "udpin://127.0.0.1:14540",
-           "--json", str(out / "check.json")]
-    p = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=120,
-                       env={**os.environ, **{f"PX4_PARAM_{k}": v for k, v in params.items()}})
+    sets = "".join(f'"$PX4_SITL_BIN/px4-param" set {k} {v} >/dev/null && ' for k, v in shell.items())
+    script = (f'cd "$PX4_SITL_ROOTFS" && {sets}cd "{REPO}" && exec "{sys.executable}" -m offboard check '
+              f'--connect udpin://127.0.0.1:14540 --json "{out / "check.json"}"')
+    p = subprocess.run([str(LAUNCHER), "--", "sh", "-c", script], cwd=REPO, capture_output=True, text=True,
+                       timeout=120, env={**os.environ, **{f"PX4_PARAM_{k}": v for k, v in boot.items()}})
     (out / "check.txt").write_text(p.stdout + p.stderr)
     print(p.stdout)
     assert p.returncode == 13, p.stdout + p.stderr
     doc = json.loads((out / "check.json").read_text())
-    assert {f["param"] for f in doc["findings"] if f["level"] == "refuse"} == {refused}, doc["findings"]
-    line = next(x for x in p.stdout.splitlines() if x.startswith(f"REFUSE {refused} = "))
-    assert words in line, line
-    for k, v in params.items():                     # PX4 really was on the bad value
-        assert float(doc["values"][k]) == float(v), doc["values"]
-
-
-def test_the_commands_obey_px4s_rate_limits_set_low_at_boot():
-    """MC_ROLLRATE_MAX = MC_PITCHRATE_MAX = 60 deg/s at boot: the companion flies with PX4's limits
-    (not the vehicle file's 220 deg/s) and every setpoint PX4 received keeps to them."""
-    from .conftest import fly
-    f = fly("rate_limits_60", "forest", seed=6, env={"PX4_PARAM_MC_ROLLRATE_MAX": "60",
-                                                    "PX4_PARAM_MC_PITCHRATE_MAX": "60"})
-    lim = math.radians(60.0)
-    pre = f.summary["preflight"]
-    sent = np.abs(f.setpoints[:, 2:5]).max(axis=0)
-    doc = _report(f, flight=figures(f), envelope=pre["rate_max_radps"], source=pre["envelope_source"],
-                  max_rate_sent_radps=sent.tolist(), rate_saturated_ticks=f.summary["rate_saturated_ticks"])
-    assert pre["rate_max_radps"][:2] == pytest.approx([lim, lim], abs=1e-5)
-    assert pre["envelope_source"]["rate_max_radps"] == "PX4 MC_*RATE_MAX"
-    assert sent[0] <= lim + 1e-5 and sent[1] <= lim + 1e-5, doc
-    assert f.setpoints_ok(rate_max=(lim, lim, math.radians(200.0)))
-    assert f.summary["outcome"] == "reached", f.summary["reason"]
-    assert doc["flight"]["truth_min_clearance_m"] > RADIUS_M
+    assert {f["param"] for f in doc["findings"] if f["level"] == "refuse"} == set(refused), doc["findings"]
+    for param, words in refused.items():
+        line = next(x for x in p.stdout.splitlines() if x.startswith(f"REFUSE {param} = "))
+        assert words in line, line
+    for k, v in {**boot, **shell}.items():           # PX4 really was on the bad value
+        assert float(doc["values"][k]) == pytest.approx(float(v), rel=1e-6), doc["values"]
 
 
 def test_the_daemon_killed_mid_flight_and_restarted_by_its_unit():
@@ -220,7 +229,7 @@ def test_the_daemon_killed_mid_flight_and_restarted_by_its_unit():
     fs = next(((t, m, armed) for t, m, armed in f.gcs["modes"] if t > t_kill and m != "OFFBOARD"), None)
     st = f.meta["first_status"]["status"]
     after = f.meta["status_after"]["status"]
-    modes_after = [m for t, m, _ in f.gcs["modes"] if t > t_kill]
+    modes_after = [(m, armed) for t, m, armed in f.gcs["modes"] if t > t_kill]
     doc = _report(f, killed_rc=f.meta["killed_rc"], failsafe_mode=fs[1] if fs else None,
                   failsafe_after_last_setpoint_s=(fs[0] - last_sp) if fs else None,
                   restart_to_first_status_s=f.meta["t_first_status"] - f.meta["t_restart"],
@@ -233,7 +242,9 @@ def test_the_daemon_killed_mid_flight_and_restarted_by_its_unit():
     # the first status after the restart is the vehicle as it is, and the daemon stays out of it
     assert st["link"] is True and st["phase"] == "idle" and st["mode"] != "OFFBOARD", st
     assert st["position"] is not None and st["landed_state"] in ("in_air", "landing", "on_ground"), st
-    assert "OFFBOARD" not in modes_after and doc["setpoints_after_restart"] == 0, doc
+    # no OFFBOARD flight after the kill, and not one setpoint from the restarted daemon (PX4 itself
+    # shows OFFBOARD again once it has landed and disarmed: its user-intended mode, on the ground)
+    assert ["OFFBOARD", True] not in [list(x) for x in modes_after] and doc["setpoints_after_restart"] == 0, doc
     assert after["phase"] == "idle", after
 
 
