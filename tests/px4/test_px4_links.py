@@ -163,9 +163,16 @@ def test_through_mavproxy_with_px4s_rate_limits_set_low_a_gcs_takes_over_within_
     them (not the vehicle file's 220); the GCS selects Hold mid-flight."""
     f = run_case("router_takeover", "--case", "router", "--seed", "5",
                  env={"PX4_PARAM_MC_ROLLRATE_MAX": "60", "PX4_PARAM_MC_PITCHRATE_MAX": "60"})
+    import csv
+
+    from pyulog import ULog
     lim = math.radians(60.0)
     pre = f.summary["preflight"]
-    sent = np.abs(f.setpoints[:, 2:5]).max(axis=0)
+    rows = list(csv.DictReader(open(f.out / "companion_log.csv")))
+    sent = np.abs(np.array([[float(r[k]) for k in ("wx_sp", "wy_sp", "wz_sp")] for r in rows])).max(axis=0)
+    ulg = sorted((f.out / "px4").glob("*.ulg"), key=lambda p: p.stat().st_mtime)[-1]
+    sp = next(d for d in ULog(str(ulg), ["vehicle_rates_setpoint"]).data_list).data
+    received = np.abs(np.c_[sp["roll"], sp["pitch"], sp["yaw"]]).max(axis=0)     # PX4's, ours and its Hold's
     t_act = f.meta["t_action"]
     t_seen = next(e["t_rx"] for e in f.events if e.get("event") == "outcome")
     hb = np.array(f.meta["router_gcs"]["heartbeats"])
@@ -176,7 +183,8 @@ def test_through_mavproxy_with_px4s_rate_limits_set_low_a_gcs_takes_over_within_
                   gcs_heartbeat_gap_max_s=float(gaps.max()), px4_mode=hold[1] if hold else None,
                   outcome=f.summary["outcome"], id_clash=f.summary["link"]["id_clash"],
                   envelope=pre["rate_max_radps"], envelope_source=pre["envelope_source"],
-                  max_rate_sent_radps=sent.tolist(), rate_saturated_ticks=f.summary["rate_saturated_ticks"],
+                  max_rate_sent_radps=sent.tolist(), max_rate_px4_received_radps=received.tolist(),
+                  rate_saturated_ticks=f.summary["rate_saturated_ticks"],
                   truth_min_clearance_m=float(f.clearances()[f.airborne() & f.window(None, t_act)].min()))
     assert f.summary["outcome"] == "pilot_override" and f.summary["exit_code"] == 7
     assert hold is not None and hold[1] == "AUTO.LOITER", f.gcs["modes"]
@@ -187,14 +195,16 @@ def test_through_mavproxy_with_px4s_rate_limits_set_low_a_gcs_takes_over_within_
     assert pre["rate_max_radps"][:2] == pytest.approx([lim, lim], abs=1e-5)
     assert pre["envelope_source"]["rate_max_radps"] == "PX4 MC_*RATE_MAX"
     assert sent[0] <= lim + 1e-5 and sent[1] <= lim + 1e-5, doc          # PX4 itself would not clamp them
-    assert f.setpoints_ok(rate_max=(lim, lim, math.radians(200.0)))
+    assert received[0] <= lim + 1e-4 and received[1] <= lim + 1e-4, doc  # as PX4 logged them
+    assert doc["rate_saturated_ticks"] > 0, doc                          # the limit was in play
 
 
 # PX4 booted on the bad values (PX4_PARAM_* at boot); COM_OF_LOSS_T through PX4's shell right after
-# boot, because PX4 SITL's rcS sets it (to the speed factor) after reading PX4_PARAM_*.
+# boot, because PX4 SITL's rcS sets it (to the speed factor) after reading PX4_PARAM_*. (PX4 clamps
+# MPC_TILTMAX_AIR to its 20..89 range when set: that refusal is for a vehicle reporting nonsense,
+# tested on values only.)
 @pytest.mark.parametrize("boot, shell, refused", [
-    ({"COM_OBL_RC_ACT": "7", "MC_PITCHRATE_MAX": "0", "MPC_TILTMAX_AIR": "95"}, {},
-     {"COM_OBL_RC_ACT": "Disarm", "MC_PITCHRATE_MAX": "no rate", "MPC_TILTMAX_AIR": "outside 5..89"}),
+    ({"COM_OBL_RC_ACT": "7", "MC_PITCHRATE_MAX": "0"}, {}, {"COM_OBL_RC_ACT": "Disarm", "MC_PITCHRATE_MAX": "no rate"}),
     ({"COM_OBL_RC_ACT": "2", "COM_RC_IN_MODE": "4"}, {"COM_OF_LOSS_T": "10"},
      {"COM_OBL_RC_ACT": "stick input disabled", "COM_OF_LOSS_T": "for 10 s"}),
     ({"COM_OBL_RC_ACT": "9"}, {"COM_OF_LOSS_T": "0.02"},
