@@ -177,6 +177,7 @@ class MavlinkLink:
         self.streams_switched_off: list[str] = []   # budget.to_trim's, on a serial line
         self._trim_at, self._trim_counts = None, {}
         self._use_odometry = True                    # False: the budget asked the pair instead
+        self.adapt_streams = True    # trim / ask more on a serial line (off in lockstep: rates follow the steps)
 
     # -- connection -------------------------------------------------------------------------
     def open(self) -> "MavlinkLink":
@@ -272,7 +273,7 @@ class MavlinkLink:
                 self.retry.poll()
             if self._fallback_at is not None and time.monotonic() >= self._fallback_at:
                 self._check_fallback(time.monotonic())
-            if self._trim_at is not None and time.monotonic() >= self._trim_at:
+            if self._trim_at is not None and self.adapt_streams and time.monotonic() >= self._trim_at:
                 self._trim_streams(time.monotonic())
             remaining = deadline - time.monotonic()
             if n or remaining <= 0:
@@ -556,7 +557,7 @@ class MavlinkLink:
         for msg_id, hz in rates.items():
             self.streams_asked[mavlink.mavlink_map[msg_id].msgname] = round(float(hz), 2)
             self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, 1e6 / hz)
-        if self.url.scheme == "serial" and self.budget.line_Bps:
+        if self.url.scheme == "serial" and self.budget.line_Bps and self.adapt_streams:
             self._trim_at = time.monotonic() + 1.0
             self._trim_now()
         if mavlink.MAVLINK_MSG_ID_ODOMETRY in rates and self.state_source != "odometry":

@@ -17,7 +17,7 @@ from ..config import ConfigError, check_point_free, load_gains, load_map, load_s
 from ..link import LinkError, open_link, preflight
 from ..paths import resolve_config
 from .controller import Controller
-from .onconnect import PreflightRefused, check_uplink, preflight_on_connect, settle_serial_streams
+from .onconnect import PreflightRefused, check_uplink, preflight_on_connect, serial_streams, settle_serial_streams
 from .outcome import Outcome, exit_code
 from .recorder import Recorder
 from .runner import Mission, MissionConfig
@@ -177,6 +177,7 @@ def run_fly(a, log) -> int:
         # preflight from PX4's parameters; the envelope it found replaces the file's (onconnect.py)
         pre = preflight_on_connect(link, inp.vehicle, a.rate, "offboard fly", log, quiet=a.quiet)
         inp.vehicle = preflight.apply(inp.vehicle, pre)
+        serial_streams(link, lockstep)
         link.request_streams()
         settled = settle_serial_streams(link, "offboard fly", log, quiet=a.quiet)
         ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust,

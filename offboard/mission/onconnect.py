@@ -49,11 +49,19 @@ def preflight_on_connect(link, vehicle, rate_hz: float, prog: str, log=None, qui
     return rep
 
 
+def serial_streams(link, lockstep: bool) -> None:
+    """Before the stream request: in lockstep the telemetry's rates follow the steps, not the line,
+    so the link does not adapt them (budget.py's trimming)."""
+    if lockstep and hasattr(link, "adapt_streams"):
+        link.adapt_streams = False
+
+
 def settle_serial_streams(link, prog: str, log=None, quiet: bool = False) -> dict | None:
     """On a serial line, the mission starts once the state streams arrive at the rate asked (PX4
     scales its streams to the line: the companion's come up as the ones it switched off go; a
-    mission started before would see its state stale). None on other links and backends."""
-    if getattr(link.url, "scheme", "") != "serial" or not hasattr(link, "wait_streams"):
+    mission started before would see its state stale). None on other links and backends, and in
+    lockstep (nothing streams before the first step)."""
+    if getattr(link.url, "scheme", "") != "serial" or not getattr(link, "adapt_streams", False):
         return None
     r = link.wait_streams()
     if log is not None:
