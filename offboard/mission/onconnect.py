@@ -74,7 +74,7 @@ def settle_serial_streams(link, prog: str, log=None, quiet: bool = False) -> dic
 
 def run_check(a) -> int:
     """`offboard check --connect URL`: the preflight alone. Prints one line per parameter, then the
-    envelope; --json FILE writes the report. Exit 0 flyable, 13 refused, 3 no vehicle, 2 bad input."""
+    envelope; --json FILE writes the report. Exit 0 flyable, 14 refused, 3 no vehicle, 2 bad input."""
     import time
 
     from ..atomic import write_json_atomic

@@ -27,7 +27,7 @@ EXIT_CODES = {
     Outcome.REACHED: 0, Outcome.LANDED: 0, Outcome.HELD: 0, Outcome.CONFIG_ERROR: 2, Outcome.CONNECT_FAILED: 3,
     Outcome.REFUSED: 4, Outcome.CLEARANCE: 5, Outcome.STALE: 6, Outcome.PILOT_OVERRIDE: 7,
     Outcome.LINK_LOST: 8, Outcome.TIMEOUT: 9, Outcome.LAW_FAULT: 10, Outcome.SIM_FAILED: 11,
-    Outcome.CLIMB_TIMEOUT: 12, Outcome.PREFLIGHT_REFUSED: 13,
+    Outcome.CLIMB_TIMEOUT: 12, Outcome.PREFLIGHT_REFUSED: 14,
     Outcome.INTERRUPTED: 130,
 }
 

@@ -104,7 +104,7 @@ def test_offboard_check_against_the_bundled_simulator(tmp_path):
     try:
         out = tmp_path / "check.json"
         p = _check(sim, "--json", str(out))
-        assert p.returncode == 13, p.stdout + p.stderr
+        assert p.returncode == 14, p.stdout + p.stderr
         assert "REFUSE COM_OBL_RC_ACT = 7: Disarm" in p.stdout and "preflight: REFUSED" in p.stdout, p.stdout
         doc = json.loads(out.read_text())
         assert doc["values"]["MC_ROLLRATE_MAX"] == 60.0 and doc["refused"] is True
@@ -123,7 +123,7 @@ def test_fly_refuses_before_sending_anything(tmp_path):
                            capture_output=True, text=True, timeout=60)
     finally:
         ss = sim.stop()
-    assert p.returncode == 13, p.stderr
+    assert p.returncode == 14, p.stderr
     lines = [x for x in p.stderr.splitlines() if x.strip()]
     assert lines == [x for x in lines if "preflight refused: COM_OF_LOSS_T = 10.0" in x] and len(lines) == 1, p.stderr
     s = json.loads(summary.read_text())

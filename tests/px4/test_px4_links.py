@@ -222,7 +222,7 @@ def test_preflight_refuses_px4_booted_on_bad_values(boot, shell, refused):
                        timeout=120, env={**os.environ, **{f"PX4_PARAM_{k}": v for k, v in boot.items()}})
     (out / "check.txt").write_text(p.stdout + p.stderr)
     print(p.stdout)
-    assert p.returncode == 13, p.stdout + p.stderr
+    assert p.returncode == 14, p.stdout + p.stderr
     doc = json.loads((out / "check.json").read_text())
     assert {f["param"] for f in doc["findings"] if f["level"] == "refuse"} == set(refused), doc["findings"]
     for param, words in refused.items():
