@@ -133,13 +133,18 @@ def test_journal_lines_notify_and_a_bounded_log_directory(tmp_path):
         status = _ask(addr, {"cmd": "status"})["status"]
         assert status["preflight"]["refused"] is False and "landed_state" in status
     finally:
-        if d.poll() is None:
-            d.terminate()
-            d.wait(20)
-        err.close()
-        sim.stop()
-        sim.proc.kill()
-        ns.close()
+        try:
+            if d.poll() is None:
+                d.terminate()
+                try:
+                    d.wait(20)
+                except subprocess.TimeoutExpired:
+                    d.kill()
+                    d.wait(5)
+        finally:
+            err.close()
+            sim.proc.kill()
+            ns.close()
     lines = [x for x in err_path.read_text().splitlines() if x.strip()]
     assert lines and all(x[0] == "<" and x[2] == ">" and isinstance(json.loads(x[3:]), dict) for x in lines), lines[:3]
     prio = {json.loads(x[3:])["event"]: int(x[1]) for x in lines}
