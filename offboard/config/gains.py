@@ -38,8 +38,14 @@ GAINS = Table("gains", "A gains file: the control law's gains (configs/gains/*.y
     Param("sphere_ramp", "bool", "", "smooth the sphere term's switch-on over |v| in [delta, 2 delta]",
           default=False),
     _g("kobs_surface", "N", "obstacle gain of planes, boxes, capsules, ellipsoids (0: kobs)", 0.0),
-    _g("kbrake", "N s", "braking term: damping kbrake S_kd(rbrake - s - eps) / s near every surface (0: off)", 0.0),
-    _g("rbrake", "m", "braking term's reach from the grown surface (at most rd)", 0.0),
+    Param("envelope", "bool", "", "companion: limit the desired thrust vector to the vehicle's tilt_max_deg "
+          "and the descent floor below (docs/ENVELOPE.md)", default=True),
+    _g("a_down_max_mps2", "m/s^2", "companion: fastest downward acceleration the law may ask", 4.9),
+    _g("h_stop_m", "m", "companion: a descent is braked to stop this high above the ground", 0.5),
+    _g("route_v_max_mps", "m/s", "companion: fastest speed the route follower lets the law settle at", 2.0,
+       gt=True),
+    _g("route_speed_per_m", "1/s", "companion: route speed limit v_min + this x the route's clearance ahead", 2.0),
+    _g("route_v_min_mps", "m/s", "companion: route speed limit at zero clearance", 0.3),
 ))
 
 Gains = GAINS.dataclass("Gains", __name__)

@@ -17,6 +17,7 @@ from mavlink_px4 import dialect as mv
 from mavlink_px4.spin import DEFAULT_SPIN_S
 
 from ..control import ControlLawError, InsideObstacleError
+from ..frames import tilt_deg
 from .clock import LockstepClock, LockstepStall, RealtimeClock
 from .controller import Controller
 from .outcome import Outcome
@@ -69,6 +70,8 @@ class MissionConfig:
     mode_timeout_s: float = 3.0              # heartbeats come at 1 Hz
     land_timeout_s: float = 60.0
     takeoff_alt_m: float = 2.0               # climb height when no start point is given
+    ground_touch_m: float = 0.1              # in flight, an estimate this near the ground is a ground contact
+    route_update_s: float = 0.1              # the route follower's subgoal is re-chosen at most this often
 
 
 @dataclass
@@ -85,6 +88,11 @@ class Report:
     thrust_min_sent: float = float("inf")
     thrust_max_sent: float = float("-inf")
     max_rate_sent: float = 0.0
+    envelope_ticks: int = 0              # ticks where the envelope changed the law's g_d (envelope.py)
+    max_tilt_deg: float = 0.0            # largest tilt of the attitude estimate, climb onwards
+    lowest_height_m: float | None = None  # lowest estimated height above the ground once the climb was done
+    crash: dict | None = None            # what the vehicle and the companion saw of a crash
+    nearest_obstacle: dict | None = None  # a margin abort's obstacle (ObstacleMap.nearest)
     V1_start: float | None = None
     hold_confirmed: bool | None = None
     events: list = field(default_factory=list)
@@ -116,11 +124,21 @@ class Mission:
         self._needs_climb = False
         self._interrupt: str | None = None
         self._held_since: float | None = None   # dwell timer of the climb / goal criteria
+        self.follower = None           # optional route.RouteFollower: the law's goal is its subgoal
+        self._t0 = None                # clock time of the first tick: mission time starts there
+        self._cert_target = None       # the goal the certificate's V window is about
+        self._t_route = -1e9
 
     # -- helpers -----------------------------------------------------------------------------
     def _enter(self, phase: str) -> None:
-        self.log("phase", phase=phase, frm=self.phase, t_mission=round(self.clock.now(), 3))
+        self.log("phase", phase=phase, frm=self.phase, t_mission=round(self.mission_t(), 3))
         self.phase, self._phase_t, self._phase_wall = phase, self.clock.now(), time.monotonic()
+
+    def mission_t(self) -> float:
+        """Seconds since the mission's first tick, on the mission clock (the vehicle's in lockstep)."""
+        if self._t0 is None:
+            return 0.0
+        return self.clock.now() - self._t0
 
     def _in_phase_s(self) -> float:
         return self.clock.now() - self._phase_t
@@ -148,7 +166,7 @@ class Mission:
         self.link.stop_streaming()
         if hasattr(self.clock, "forget"):
             self.clock.forget()
-        self.log("outcome", outcome=outcome.value, reason=reason, t_mission=round(self.clock.now(), 3))
+        self.log("outcome", outcome=outcome.value, reason=reason, t_mission=round(self.mission_t(), 3))
         self.phase = DONE
 
     def _abort_with_hold(self, outcome: Outcome, reason: str, neutral: bool = True) -> None:
@@ -231,6 +249,8 @@ class Mission:
         except LockstepStall as exc:
             self._stop_and_classify(str(exc))
             return
+        if self._t0 is None:
+            self._t0 = self.clock.now()
         self.link.send_heartbeat_if_due()
         if self._interrupt is not None:
             self._handle_interrupt()
@@ -261,12 +281,22 @@ class Mission:
     def _check_aborts(self, s, now_wall: float) -> bool:
         if self.phase in (WAIT_POSITION, IDLE):
             return False
-        if self._offboard_confirmed and not self._hold_requested and (
-                s.mode != "OFFBOARD" or (self.phase in (CLIMB, FLY, AT_GOAL) and not s.armed)):
+        if self._offboard_confirmed and self.phase in (CLIMB, FLY, AT_GOAL, EXIT_HOLD) and not s.armed:
             self._offboard_confirmed = False
-            self._finish(Outcome.PILOT_OVERRIDE,
-                         f"mode {s.mode}{'' if s.armed else ', disarmed'}: stopped commanding")
+            self._crashed(s, f"disarmed in flight (mode {s.mode})", now_wall)
             return True
+        if self._offboard_confirmed and not self._hold_requested and s.mode != "OFFBOARD":
+            self._offboard_confirmed = False
+            self._finish(Outcome.PILOT_OVERRIDE, f"mode {s.mode}: stopped commanding")
+            return True
+        if self.phase in (FLY, AT_GOAL) and self._offboard_confirmed and not self._hold_requested:
+            h = self._height(s)
+            if h is not None and (h < self.cfg.ground_touch_m or s.landed_state == LANDED_ON_GROUND):
+                why = ("PX4's land detector says on the ground" if s.landed_state == LANDED_ON_GROUND
+                       else f"estimated height {h:.2f} m above the ground")
+                self.report.crash = {"companion": f"ground contact in flight: {why}"}
+                self._abort_with_hold(Outcome.CRASHED, f"ground contact in flight: {why}", neutral=False)
+                return True
         if not self.clock.lockstep and s.age_s(now_wall) > self.cfg.stale_s:
             self._stop_and_classify(f"telemetry {s.age_s(now_wall):.2f} s old")
             return True
@@ -274,6 +304,32 @@ class Mission:
                 self.clock.now() - self._t_first_offboard > self.cfg.t_max_s and not self.cfg.hold_at_goal:
             self._abort_with_hold(Outcome.TIMEOUT, f"goal not reached within {self.cfg.t_max_s:g} s")
         return False
+
+    def _crashed(self, s, why: str, now_wall: float) -> None:
+        """Disarmed while airborne: the vehicle's own last words (an EVENT or STATUSTEXT of the last
+        3 s), then finish as CRASHED."""
+        said = [e for e in getattr(self.link, "events", []) if now_wall - e.t_wall <= 3.0 and e.kind != "note"]
+        vehicle = said[-1].text if said else None
+        self.report.crash = {"companion": why, "vehicle": vehicle,
+                             "position_map": ([round(float(x), 3) for x in self.map.to_map_frame(s.p_ned)]
+                                              if s.has_position else None)}
+        self._finish(Outcome.CRASHED, why + (f": {vehicle}" if vehicle else ""))
+
+    def _which(self, s) -> str:
+        """The obstacle nearest the estimate, for a margin abort: type, index, where it is."""
+        near = self.map.nearest(s.p_ned) if s.has_position else None
+        if near is None:
+            return "an obstacle"
+        self.report.nearest_obstacle = near
+        where = ", ".join(f"{x:.2f}" for x in near["at_map"])
+        return f"{near['label']} at ({where}) ({self.map.frame}), {near['clearance_m']:.2f} m from its surface"
+
+    def _height(self, s) -> float | None:
+        """Estimated height above the ground (the pad's estimate where the flight began on it)."""
+        g = self.ctl._ground
+        if g is None or not s.has_position:
+            return None
+        return float(g) - float(s.p_ned[2])
 
     # -- phases ------------------------------------------------------------------------------
     def _advance(self, s) -> None:
@@ -325,7 +381,7 @@ class Mission:
         elif self.phase == FLY:
             if self._t_fly is None:
                 self._t_fly = self.clock.now()
-            self.target_ned = self.goal_ned
+            self.target_ned = self._subgoal(s)
             if self._held(s, self.goal_ned, cfg.pos_tol_m, cfg.vel_tol_mps) >= cfg.dwell_s:
                 self.report.reached = True
                 self.report.time_to_goal = round(self._held_since - self._t_fly, 3)
@@ -351,6 +407,18 @@ class Mission:
                 landed = s.landed_state == LANDED_ON_GROUND
                 self._finish(Outcome.LANDED if landed else Outcome.TIMEOUT,
                              "landed" if landed else "landing not finished in time")
+
+    def _subgoal(self, s) -> np.ndarray:
+        """The route follower's subgoal (re-chosen every route_update_s), else the goal."""
+        f = self.follower
+        if f is None or not s.has_position:
+            return self.goal_ned
+        now = self.clock.now()
+        f.obs = self.ctl.obstacles                 # the law's surfaces (rebuilt when margins are fitted)
+        if now - self._t_route >= self.cfg.route_update_s:
+            f.update(s.p_ned)
+            self._t_route = now
+        return f.subgoal_ned
 
     def _fit_margin(self, points, pad_ned=None) -> None:
         for label, growth in self.ctl.fit_margin(points, pad_ned):
@@ -426,7 +494,7 @@ class Mission:
         what = self._what_to_send(s)
         if what == "none":
             return
-        clearance = None
+        clearance = tick = None
         V1 = Vdot1 = yaw = float("nan")
         f_hat = self.ctl.f_hat_ned
         if what == "law":
@@ -437,7 +505,7 @@ class Mission:
             except ControlLawError as exc:
                 inside = isinstance(exc, InsideObstacleError)
                 outcome = Outcome.CLEARANCE if inside else Outcome.LAW_FAULT
-                why = (f"inside the {self.margin:.2f} m safety margin of an obstacle: {exc}" if inside
+                why = (f"inside the {self.margin:.2f} m safety margin of {self._which(s)} ({exc})" if inside
                        else f"control law: {exc}")
                 if self._offboard_confirmed and not self._hold_requested:
                     self._abort_with_hold(outcome, why)
@@ -462,23 +530,35 @@ class Mission:
                 self.report.min_clearance = clearance
             if clearance < self.margin and not self._hold_requested:
                 self._abort_with_hold(Outcome.CLEARANCE, f"clearance {clearance:.2f} m < safety margin "
-                                      f"{self.margin:.2f} m")
+                                      f"{self.margin:.2f} m: {self._which(s)}")
             if self.phase == FLY or self.phase == AT_GOAL:
                 self.report.final_error_m = _dist(s.p_ned, self.goal_ned)
+        elif self.phase == EXIT_HOLD and self.report.reached and s.has_position:
+            self.report.final_error_m = _dist(s.p_ned, self.goal_ned)   # through the hand-over to Hold
         if self.done:
             return
         self.clock.send(sp)
         r = self.report
         r.setpoints_sent += 1
         r.rate_saturated_ticks += int(sp.rate_saturated)
+        if self.phase in (CLIMB, FLY, AT_GOAL) and s.has_attitude:
+            r.max_tilt_deg = max(r.max_tilt_deg, tilt_deg(s.q_wxyz))
+            if what == "law" and tick is not None and tick.cmd.envelope > 1e-3:
+                r.envelope_ticks += 1
+            h = self._height(s) if self.phase != CLIMB else None
+            if h is not None and (r.lowest_height_m is None or h < r.lowest_height_m):
+                r.lowest_height_m = h
         r.thrust_min_sent, r.thrust_max_sent = min(r.thrust_min_sent, sp.thrust), max(r.thrust_max_sent, sp.thrust)
         wx, wy, wz = sp.omega_frd.tolist()
         r.max_rate_sent = max(r.max_rate_sent, abs(wx), abs(wy), abs(wz))
         if self.certificate is not None and what == "law" and self.phase in (CLIMB, FLY, AT_GOAL):
             mp = self.ctl.mapper
-            self.certificate.update(self.clock.now(), V1, s.p_ned, s.v_ned, sp.omega_frd, self.ctl.u_n,
+            if self._cert_target is None or not np.array_equal(self._cert_target, self.target_ned):
+                self._cert_target = np.array(self.target_ned, float)
+                self.certificate.goal_changed()
+            self.certificate.update(self.mission_t(), V1, s.p_ned, s.v_ned, sp.omega_frd, self.ctl.u_n,
                                     clearance=clearance, rate_saturated=sp.rate_saturated,
                                     thrust_saturated=not (mp.thrust_min + 1e-9 < sp.thrust < mp.thrust_max - 1e-9))
         if self.recorder is not None and s.has_position:
-            self.recorder.add(self.clock.now(), s.p_ned, s.v_ned, self.ctl.u_n, V1, Vdot1, clearance,
+            self.recorder.add(self.mission_t(), s.p_ned, s.v_ned, self.ctl.u_n, V1, Vdot1, clearance,
                               sp, True, self.phase, s.mode, yaw, f_hat, s.q_wxyz)
