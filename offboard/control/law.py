@@ -31,7 +31,6 @@ from .errors import ControlLawError, NonFiniteCommandError, NonFiniteStateError
 from .kernels import law_kernel
 from .obstacles import ObstacleParams, ObstacleSet, _in_range, gyro_terms
 
-
 UP_MAX_FRAC = 0.9   # the envelope's floor never asks more than this share of the thrust limit
 
 

@@ -97,8 +97,9 @@ def test_derivative_is_exact_along_a_trajectory(seed):
 
 
 def test_the_law_with_the_envelope_compiled_equals_numpy():
-    from offboard.config import load_gains, load_vehicle
     from pathlib import Path
+
+    from offboard.config import load_gains, load_vehicle
     CONFIGS = Path(__file__).resolve().parents[2] / "configs"
     P = LawParams.from_config(load_vehicle(CONFIGS / "vehicles" / "px4_sih_quadx.yaml"),
                               load_gains(CONFIGS / "gains" / "sih_rate.yaml"))

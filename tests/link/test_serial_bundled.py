@@ -66,11 +66,12 @@ def test_quickstart_over_a_921600_pty_and_byte_errors_change_nothing_but_the_crc
     assert clean["link"]["scheme"] == "serial" and clean["link"]["baud"] == 921600
     assert clean["link"]["crc_errors"] == 0 and clean["link"]["tx_frames_dropped"] == 0
     assert clean["link"]["rx_Bps"] > 10_000 and clean["link"]["messages_rx_hz"]["ODOMETRY"] > 50
-    # the errors: each one damaged frame, counted; the parser found the next frame every time
+    # the errors: each one damaged a frame, counted (one hitting a length byte also misframes the
+    # next frame: two counts); the parser found the next frame every time
     injected = line1["down"]["errors_injected"]
     assert injected > 50, line1
     counted = noisy["link"]["crc_errors"] + noisy["link"]["resync_skips"]
-    assert 0.8 * injected <= counted <= injected + 10, (injected, noisy["link"])
+    assert 0.8 * injected <= counted <= 2 * injected + 10, (injected, noisy["link"])
     assert noisy["link"]["implausible_telemetry_dropped"] == 0
     # ... and changed nothing else (a frame lost in lockstep is re-sent; a heartbeat lost moves a
     # mode change by at most one heartbeat, which the take-off absorbs)

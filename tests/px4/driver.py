@@ -23,8 +23,8 @@ from pathlib import Path
 import yaml
 
 from .forests import forest_around_home
-from .scenes import headon_around_home, scene_around_home
 from .rig import Gcs, Relay, Truth, free_udp_port, mavlink
+from .scenes import headon_around_home, scene_around_home
 
 ACTION_AFTER_FLY_S = 8.0      # takeover / kill / stale: this long after the companion enters `fly`
 OBSERVE_AFTER_S = {"forest": 6.0, "hover": 3.0, "takeover": 8.0, "kill": 14.0, "stale": 10.0}

@@ -86,6 +86,7 @@ def test_no_route_names_the_narrowest_passage():
 
 def test_an_enclosed_goal_has_no_route_even_without_margin():
     import yaml
+
     from offboard.config.maps import parse_map
     doc = {"version": 2, "frame": "ENU", "ground": {"z": 0.0},
            "obstacles": [{"type": "box", "min": [4, -2, 0], "max": [4.3, 2, 4]}, {"type": "box", "min": [7.7, -2, 0], "max": [8, 2, 4]},
