@@ -37,8 +37,9 @@ def test_a_node_with_the_companions_ids_is_reported():
         # the peer lock keeps the second address out: it is seen before the lock only, so this
         # one shares the autopilot's address (a router forwarding it) to be heard at all
         if link.id_clash is None:
-            vehicle.mav.srcComponent = 191
-            vehicle.mav.heartbeat_send(18, 8, 0, 0, 4)
+            from mavlink_px4 import adapter
+            as_us = adapter.encoder(1, 191)              # packs as (1, 191), written from the vehicle's socket
+            vehicle.write(as_us.heartbeat_encode(18, 8, 0, 0, 4).pack(as_us))
             link.poll(0.2)
         assert link.id_clash == (1, 191)
         assert any("ids clash" in e.text for e in link.events)
