@@ -234,6 +234,9 @@ def run_fly(a, log) -> int:
         summary = _summary(report, inp, a, lockstep, wall, link)
         summary["preflight"] = pre.as_dict()
         summary["streams_settled"] = settled
+        # the log's t is mission seconds from here (the clock's: CLOCK_MONOTONIC in real time), the
+        # TIMESYNC offset's clock too (docs/COMPANION.md "Time")
+        summary["log_t0_s"] = None if lockstep else getattr(mission, "_t0", None)
         summary["certificate"] = mission.certificate.summary()
         if route is not None:
             summary["route"] = dict(route.as_dict(inp.obstacle_map.to_map_frame), plan_s=round(plan_s, 3),
