@@ -147,8 +147,9 @@ def test_forest_over_a_921600_serial_link_and_timesync_against_the_ulog():
     # spread by SITL's clock, which advances in SIH's 4 ms steps and runs 0.7-1.2 % slow under load
     # (PX4's filtered estimate lags that drift: it is reported, its unfiltered samples are judged)
     assert tsync["px4_requests_answered"] > 50 and tsync["px4_samples_compared"] >= 3, tsync
-    assert abs(tsync["vs_px4_observed_ms"]["median"]) <= 3.0 and tsync["vs_px4_observed_ms"]["max_abs"] <= 10.0, tsync
-    assert abs(tsync["vs_px4_estimate_ms"]["median"]) <= 3.0, tsync
+    # (and PX4's samples carry the companion's answer latency, up to a control period: ~2-4 ms of bias)
+    assert abs(tsync["vs_px4_observed_ms"]["median"]) <= 5.0 and tsync["vs_px4_observed_ms"]["max_abs"] <= 15.0, tsync
+    assert abs(tsync["vs_px4_estimate_ms"]["median"]) <= 5.0, tsync
     # each setpoint PX4 logged is one the companion sent, found on PX4's clock through the offset
     assert tsync["setpoints_matched"] >= 0.9 * tsync["px4_rate_samples"], tsync
     assert -10.0 <= tsync["transit_ms"]["p5"] and tsync["transit_ms"]["p95"] <= 25.0, tsync
