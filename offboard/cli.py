@@ -1,4 +1,4 @@
-"""The `offboard` command: fly, daemon, goto, hold, status, view, reproduce, bench, batch (docs/COMPANION.md)."""
+"""The `offboard` command: fly, check, daemon, goto, hold, status, view, reproduce, bench, batch (docs/COMPANION.md)."""
 from __future__ import annotations
 
 import argparse
@@ -132,6 +132,11 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--no-route", action="store_true", help="fly the bare law straight at each goal (no route)")
     d.add_argument("--view", type=_port, metavar="PORT",
                    help="serve the live 3D view on http://127.0.0.1:PORT/ (0: a free port, given in the ready line)")
+    d.add_argument("--config", metavar="FILE", help="the daemon's flags as a YAML mapping (flags given here win; "
+                                                    "packaging/systemd/daemon.yaml)")
+    d.add_argument("--log-dir", metavar="DIR", help="each mission's CSV log and summary JSON go here")
+    d.add_argument("--log-dir-max-mb", type=_float, default=100.0,
+                   help="--log-dir's bound: the oldest flights are deleted beyond it (default 100 MB)")
 
     for name, hlp in (("goto", "send a goal to the daemon"), ("path", "send waypoints to the daemon, flown in turn"),
                       ("hold", "ask the daemon to hold"),
@@ -144,6 +149,14 @@ def build_parser() -> argparse.ArgumentParser:
                            help="waypoints, map frame: X1 Y1 Z1 X2 Y2 Z2 ... (each leg routed)")
         c.add_argument("--control", help="daemon control socket (default: $OFFBOARD_CONTROL or the daemon's default)")
         c.add_argument("--timeout", type=_float, default=5.0)
+
+    k = sub.add_parser("check", help="the preflight check alone: PX4's parameters against what offboard flight needs")
+    k.add_argument("--connect", required=True, help="autopilot URL (udpin://..., serial:///dev/X:BAUD)")
+    k.add_argument("--backend", choices=("pymavlink", "mavsdk"), default="pymavlink")
+    k.add_argument("--vehicle", help="vehicle file whose envelope PX4's is compared with (default px4_sih_quadx)")
+    k.add_argument("--rate", type=_finite_rate, default=100.0, help="the setpoint rate to check for, Hz (default 100)")
+    k.add_argument("--connect-timeout", type=_float, default=10.0)
+    k.add_argument("--json", metavar="FILE", help="write the report as JSON")
 
     from .viewer.command import add_parser as add_view_parser
     add_view_parser(sub)
@@ -159,7 +172,16 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in ("reproduce", "bench", "batch"):
         return _delegate(argv[0], argv[1:])
-    a = build_parser().parse_args(argv)
+    parser = build_parser()
+    if argv and argv[0] == "daemon":
+        from .config import ConfigError
+        from .daemon.config import expand
+        try:
+            argv = expand(argv, parser)           # --config FILE: its flags first, the command line's win
+        except ConfigError as exc:
+            print(f"offboard daemon: error: {exc}", file=sys.stderr)
+            return 2
+    a = parser.parse_args(argv)
     try:
         if a.command == "fly":
             from .mission.fly import run_fly
@@ -172,9 +194,13 @@ def main(argv: list[str] | None = None) -> int:
         if a.command == "view":
             from .viewer.command import run_view
             return run_view(a)
+        if a.command == "check":
+            from .mission.onconnect import run_check
+            return run_check(a)
         if a.command == "daemon":
+            from .daemon.journal import make_logger
             from .daemon.service import run_daemon
-            return run_daemon(a, _log_json)
+            return run_daemon(a, make_logger())
         from .daemon.client import run_client
         return run_client(a)
     except KeyboardInterrupt:

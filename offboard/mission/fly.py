@@ -14,9 +14,10 @@ from mavlink_px4.signing import SigningError, SigningOptions
 
 from ..atomic import write_json_atomic
 from ..config import ConfigError, check_point_free, load_gains, load_map, load_scenario, load_vehicle
-from ..link import LinkError, open_link
+from ..link import LinkError, open_link, preflight
 from ..paths import resolve_config
 from .controller import Controller
+from .onconnect import PreflightRefused, check_uplink, preflight_on_connect, serial_streams, settle_serial_streams
 from .outcome import Outcome, exit_code
 from .recorder import Recorder
 from .runner import Mission, MissionConfig
@@ -187,6 +188,11 @@ def run_fly(a, log) -> int:
     if bundled and inp.start_map is None:
         print("offboard fly: error: --start X Y Z is required with the bundled simulator", file=sys.stderr)
         return exit_code(Outcome.CONFIG_ERROR)
+    try:
+        check_uplink(a.connect, a.rate, "offboard fly")        # serial: the line's room for setpoints
+    except (ConfigError, LinkError) as exc:
+        print(f"offboard fly: error: {exc}", file=sys.stderr)
+        return exit_code(Outcome.CONFIG_ERROR)
     sim = link = rec = None
     summary: dict = {}
     report = None
@@ -208,7 +214,12 @@ def run_fly(a, log) -> int:
         else:
             link = open_link(a.connect, a.backend, **link_kw)
         link.wait_heartbeat(a.connect_timeout)
+        # preflight from PX4's parameters; the envelope it found replaces the file's (onconnect.py)
+        pre = preflight_on_connect(link, inp.vehicle, a.rate, "offboard fly", log, quiet=a.quiet)
+        inp.vehicle = preflight.apply(inp.vehicle, pre)
+        serial_streams(link, lockstep)
         link.request_streams()
+        settled = settle_serial_streams(link, "offboard fly", log, quiet=a.quiet)
         ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust,
                          margin_m=safety_margin(a, inp.vehicle))
         cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=lockstep,
@@ -241,6 +252,11 @@ def run_fly(a, log) -> int:
         if on_tick:
             sys.stderr.write("\n")
         summary = _summary(report, inp, a, lockstep, wall, link)
+        summary["preflight"] = pre.as_dict()
+        summary["streams_settled"] = settled
+        # the log's t is mission seconds from here (the clock's: CLOCK_MONOTONIC in real time), the
+        # TIMESYNC offset's clock too (docs/COMPANION.md "Time")
+        summary["log_t0_s"] = None if lockstep else getattr(mission, "_t0", None)
         summary["certificate"] = mission.certificate.summary()
         if route is not None:
             to_map = inp.obstacle_map.to_map_frame
@@ -261,6 +277,10 @@ def run_fly(a, log) -> int:
                                         "waits_blocked": sp.blocked, "waits_contended": sp.contended}
         if rec is not None and a.log:
             rec.write(a.log)
+    except PreflightRefused as exc:
+        summary = {"outcome": Outcome.PREFLIGHT_REFUSED.value, "reason": f"preflight: {exc}", "reached": False,
+                   "time_to_goal": None, "min_clearance": None, "collisions": None, "setpoints_sent": 0,
+                   "preflight": exc.report.as_dict(), "exit_code": exit_code(Outcome.PREFLIGHT_REFUSED)}
     except (LinkError, SimError) as exc:
         print(f"offboard fly: error: {exc}", file=sys.stderr)
         summary = {"outcome": (Outcome.SIM_FAILED if isinstance(exc, SimError) else Outcome.CONNECT_FAILED).value,
