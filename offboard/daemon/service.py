@@ -143,18 +143,12 @@ class Daemon:
             goals.append(m.from_map_frame(g))
         if self.link is None:
             return {"ok": False, "error": "no link to the autopilot (reconnecting)"}
-<<<<<<< HEAD
-        legs, routes = [], []
-        if getattr(self.a, "no_route", False):
-            legs = [(g, None) for g in goals]
-=======
         if self.preflight is not None and self.preflight.refused:
             return {"ok": False, "error": "preflight refused: " + "; ".join(
                 f"{f.param} = {f.value}: {f.text}" for f in self.preflight.refusals)}
-        goal_ned = m.from_map_frame(goal_map)
-        if self.mission is not None and not self.mission.done:
-            self.mission.set_goal(goal_ned)
->>>>>>> issue20
+        legs, routes = [], []
+        if getattr(self.a, "no_route", False):
+            legs = [(g, None) for g in goals]
         else:
             frm = self._route_origin()
             for k, g in enumerate(goals):
@@ -210,19 +204,6 @@ class Daemon:
                             hold_at_goal=True, lockstep_tolerance_ms=a.lockstep_tolerance_ms,
                             lockstep_resend_s=a.lockstep_resend_ms / 1000.0,
                             lockstep_spin_s=a.lockstep_spin_us * 1e-6, **criteria(a))
-<<<<<<< HEAD
-        self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, recorder=self.feed, log=self.log)
-        self.mission.follower = legs[0][1]
-        self.mission._legs = list(legs[1:])
-        if legs[0][1] is not None:
-            def replan(p_ned, avoid, _goal=goal_ned):
-                from ..mission.fly import follower_for
-                from ..mission.routing import plan_for
-                r, _ = plan_for(inp.obstacle_map, safety_margin(a, inp.vehicle), p_ned, self.mission.goal_ned,
-                                avoid=avoid)
-                return follower_for(r, self.ctl, inp.gains)
-            self.mission.replan = replan
-=======
         self.recorder = None
         if self.logdir is not None:
             from ..mission.recorder import Recorder
@@ -230,7 +211,16 @@ class Daemon:
         sinks = [r for r in (self.feed, self.recorder) if r is not None]
         rec = sinks[0] if len(sinks) == 1 else _Tee(sinks) if sinks else None
         self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, recorder=rec, log=self.log)
->>>>>>> issue20
+        self.mission.follower = legs[0][1]
+        self.mission._legs = list(legs[1:])
+        if legs[0][1] is not None:
+            def replan(p_ned, avoid):
+                from ..mission.fly import follower_for
+                from ..mission.routing import plan_for
+                r, _ = plan_for(inp.obstacle_map, safety_margin(a, inp.vehicle), p_ned, self.mission.goal_ned,
+                                avoid=avoid)
+                return follower_for(r, self.ctl, inp.gains)
+            self.mission.replan = replan
         self.log("mission_start", goal=[round(float(x), 3) for x in inp.obstacle_map.to_map_frame(goal_ned)])
 
     def reload_map(self) -> dict:
