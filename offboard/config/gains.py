@@ -46,6 +46,9 @@ GAINS = Table("gains", "A gains file: the control law's gains (configs/gains/*.y
        gt=True),
     _g("route_speed_per_m", "1/s", "companion: route speed limit v_min + this x the route's clearance ahead", 2.0),
     _g("route_v_min_mps", "m/s", "companion: route speed limit at zero clearance", 0.3),
+    _g("stall_window_s", "s", "companion: a stall is less than stall_progress_m of progress in this long", 8.0,
+       gt=True),
+    _g("stall_progress_m", "m", "companion: the least progress toward the goal in stall_window_s", 0.5),
 ))
 
 Gains = GAINS.dataclass("Gains", __name__)

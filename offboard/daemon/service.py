@@ -22,6 +22,7 @@ from ..config import ConfigError, check_point_free, load_map
 from ..link import LinkError, open_link
 from ..mission.controller import Controller
 from ..mission.fly import criteria, margin_for_points, resolve_inputs, safety_margin
+from ..mission.progress import ProgressMonitor
 from ..mission.runner import LANDED_ON_GROUND, Mission, MissionConfig
 from .control import ControlError, ControlServer, default_address
 
@@ -213,6 +214,7 @@ class Daemon:
         self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, recorder=rec, log=self.log)
         self.mission.follower = legs[0][1]
         self.mission._legs = list(legs[1:])
+        self.mission.progress = ProgressMonitor(inp.gains.stall_window_s, inp.gains.stall_progress_m)
         if legs[0][1] is not None:
             def replan(p_ned, avoid):
                 from ..mission.fly import follower_for

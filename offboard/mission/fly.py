@@ -19,6 +19,7 @@ from ..paths import resolve_config
 from .controller import Controller
 from .onconnect import PreflightRefused, check_uplink, preflight_on_connect, serial_streams, settle_serial_streams
 from .outcome import Outcome, exit_code
+from .progress import ProgressMonitor
 from .recorder import Recorder
 from .runner import Mission, MissionConfig
 from .simproc import SimError, SimProcess
@@ -231,6 +232,7 @@ def run_fly(a, log) -> int:
                                                      bundled_estimator(a, inp.vehicle) != "off")))
         rec = Recorder(frame) if (a.log or a.plot) else None
         mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
+        mission.progress = ProgressMonitor(inp.gains.stall_window_s, inp.gains.stall_progress_m)
         mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle),
                                            estimated=not bundled or bundled_estimator(a, inp.vehicle) != "off")
         followers = [follower_for(r, ctl, inp.gains) for r in legs_routes] or [None] * len(points)
@@ -268,7 +270,7 @@ def run_fly(a, log) -> int:
                 whole["min_clear_m"] = min(whole["min_clear_m"], d["min_clear_m"])
             summary["route"] = dict(whole, plan_s=round(plan_s, 3), legs=len(legs_routes),
                                     switches=mission.follower.switches if mission.follower else None)
-            if mission.follower is not None and mission.follower.route not in legs_routes:
+            if mission.follower is not None and not any(mission.follower.route is r for r in legs_routes):
                 summary["route_flown"] = mission.follower.route.as_dict(to_map)   # replanned after a stall
         summary["stalls"], summary["replans"] = report.stalls, report.replans
         sp = getattr(mission.clock, "spinner", None)
@@ -388,6 +390,8 @@ def criteria(a, tolerance=None) -> dict:
 # (docs/ENVELOPE.md, "The certificate").
 RATE_LOOP_V_TOL = {"tol_abs": 0.1, "tol_rel": 0.02}
 ESTIMATE_V_SMOOTH_S = 0.25     # s: V on an estimated state is low-passed this much before the check
+ESTIMATE_V_TOL_ABS = 0.25      # on an estimated state: its error moved V1 by up to 0.20 in the 2 m gap (a
+                               # 0.5 m free corridor), where a flight losing the envelope rose from 1.5 to 39
 
 
 def _certificate(inp, margin_m: float, estimated: bool):
@@ -395,6 +399,8 @@ def _certificate(inp, margin_m: float, estimated: bool):
     from ..control import ObstacleSet
     from .certificate import Certificate
     tol = dict(RATE_LOOP_V_TOL, v_smooth_s=ESTIMATE_V_SMOOTH_S if estimated else 0.0)
+    if estimated:
+        tol["tol_abs"] = ESTIMATE_V_TOL_ABS
     return Certificate(mass=inp.vehicle.mass_kg, kobs=inp.gains.kobs, katt=inp.gains.katt, rd=inp.gains.rd,
                        rate_max_radps=inp.vehicle.rate_max_radps, margin_m=margin_m,
                        obstacles=ObstacleSet.from_map(inp.obstacle_map), **tol)

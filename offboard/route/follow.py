@@ -10,7 +10,10 @@ At each update, for the vehicle at p:
             kv at v_lim: pull(D) = kv v_lim, capped at d_max;
   sigma_g   max(previous sigma_g, the farthest sample within sigma_p + max(D, look_m) in line of
             sight of p): the route point aimed at;
-  goal      D from p toward that point (the route's end itself once it is in sight within D).
+  goal      D from p toward that point, or beyond it as far toward D as stays in line of sight
+            (the route's end itself once it is in sight within D); when the vehicle has lost sight
+            of that point (it sagged below a roof's edge), the farthest route point before it that
+            is in sight, or the route point nearest the vehicle, until it is back in view.
 The goal is fixed between updates, so the law's V1 (or V2) about it is non-increasing between
 them; sigma_g only grows and the route is finite, so from the last update on the goal is the
 route's end and the law's own convergence applies. Pure: no clock, no I/O.
@@ -104,10 +107,25 @@ class RouteFollower:
         if j != self.i_g:
             self.i_g = j
             self.switches += 1
-        q = self.pts[self.i_g]
+        a = self.i_g                   # the point aimed at: i_g, or, when the vehicle lost sight of it
+        if not self.visible(p, self.pts[a]):     # (it sagged below a roof's edge), the farthest in sight
+            a = next((k for k in range(self.i_g - 1, self.i_p - 1, -1) if self.visible(p, self.pts[k])), self.i_p)
+        q = self.pts[a]
         dist = float(np.linalg.norm(q - p))
-        if self.i_g == n - 1 and dist <= D:
+        if (a == n - 1 and dist <= D) or dist <= 1e-6 or a != self.i_g:
             self.goal = q.copy()
-        elif dist > 1e-6:
+        elif dist >= D:
             self.goal = p + (q - p) * (D / dist)
+        else:                          # beyond q, as far toward D as stays in sight (else q itself)
+            lo, hi = 1.0, D / dist
+            if self.visible(p, p + (q - p) * hi):
+                lo = hi
+            else:
+                for _ in range(4):
+                    mid = 0.5 * (lo + hi)
+                    if self.visible(p, p + (q - p) * mid):
+                        lo = mid
+                    else:
+                        hi = mid
+            self.goal = p + (q - p) * lo
         return self.goal

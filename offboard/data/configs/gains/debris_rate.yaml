@@ -17,3 +17,5 @@ u_floor_frac: 0.05  # of max thrust
 observer_bw_radps: 0.0   # no gravity, no hover thrust to get wrong: no force observer
 force_limit_n: 0.0
 k_yaw: 0.0               # a single-thruster satellite has no heading to hold
+stall_window_s: 120.0    # s. The satellite crosses the debris at 0.02-0.05 m/s: 8 s is no window for it
+stall_progress_m: 0.3    # m
