@@ -452,8 +452,12 @@ class Mission:
         self.report.stalls.append({"t_mission": round(self.mission_t(), 3), "at_map": where,
                                    "remaining_m": round(remaining, 3)})
         self.log("stall", at_map=where, remaining_m=round(remaining, 3), t_mission=round(self.mission_t(), 3))
-        if f is not None and self.replan is not None and self.report.replans < self.MAX_REPLANS:
-            self._avoid.append((f.ahead_ned(1.0), self.STALL_REGION_M))
+        mark = f.ahead_ned(1.0) if f is not None else None
+        near_goal = mark is not None and _dist(mark, self.goal_ned) < self.STALL_REGION_M + self.cfg.pos_tol_m
+        # a stall with the goal itself inside the region to mark is no route's fault (a force holds
+        # the vehicle off the goal, e.g. wind the force observer cannot take): no replan, stalled
+        if f is not None and self.replan is not None and self.report.replans < self.MAX_REPLANS and not near_goal:
+            self._avoid.append((mark, self.STALL_REGION_M))
             try:
                 self.follower = self.replan(np.array(s.p_ned, float), list(self._avoid))
             except ValueError as exc:          # NoRouteError: nothing left round the stall

@@ -35,7 +35,7 @@ def test_one_flight_through_mavlink_with_wind(tmp_path):
     row = run_mavlink(f, keep_log_dir=str(keep))
     # without the force observer the 1 N of wind drag, unknown to the law, holds the vehicle off
     # the goal downwind: reaching is not the point of this test
-    assert row["outcome"] in ("reached", "timeout"), row
+    assert row["outcome"] in ("reached", "timeout", "stalled"), row   # stalled: held off the goal by the wind
     assert row["collisions"] == 0 and row["setpoints_rejected"] == 0
     assert row["cert_ticks"] > 100 and row["cert_V0"] > 0
     # truth clearance = nearest surface to the body centre over the simulator's truth log, recomputed here
