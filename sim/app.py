@@ -182,6 +182,8 @@ class Simulator:
                 raise ConfigError("--wind/--turbulence", None, str(exc)) from None
         from sim.handlers import Handlers
         self.handlers = Handlers(self)
+        from sim.mission import MissionStore
+        self.mission = MissionStore()
 
     def _setup_robustness(self, cfg: SimConfig) -> None:
         from mavlink_px4 import adapter, signing

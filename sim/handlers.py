@@ -1,5 +1,5 @@
 """Incoming MAVLink: commands (COMMAND_LONG/INT, each ACKed to its sender), setpoints, parameters,
-PING/TIMESYNC, mission list requests. Messages for other systems/components are ignored."""
+PING/TIMESYNC, the mission protocol (sim/mission.py). Messages for other systems/components are ignored."""
 from __future__ import annotations
 
 import math
@@ -209,7 +209,26 @@ class Handlers:
                                                (msg.get_srcSystem(), msg.get_srcComponent())):
             self.sim.links[link].send(m, addr)
 
+    # --- missions (sim/mission.py) ------------------------------------------------------------
+    def _mission(self, fn, msg, link, addr) -> None:
+        if getattr(msg, "target_component", 0) not in (0, COMPID):
+            return
+        fn(msg, lambda m: self.sim.links[link].send(m, addr))
+
+    def on_mission_count(self, msg, link, addr) -> None:
+        self._mission(self.sim.mission.on_count, msg, link, addr)
+
+    def on_mission_item_int(self, msg, link, addr) -> None:
+        self._mission(self.sim.mission.on_item, msg, link, addr)
+
     def on_mission_request_list(self, msg, link, addr) -> None:
-        reply = mv.MAVLink_mission_count_message(msg.get_srcSystem(), msg.get_srcComponent(), 0,
-                                                 getattr(msg, "mission_type", 0))
-        self.sim.links[link].send(reply, addr)
+        self._mission(self.sim.mission.on_request_list, msg, link, addr)
+
+    def on_mission_request_int(self, msg, link, addr) -> None:
+        self._mission(self.sim.mission.on_request, msg, link, addr)
+
+    def on_mission_request(self, msg, link, addr) -> None:
+        self._mission(self.sim.mission.on_request, msg, link, addr)
+
+    def on_mission_clear_all(self, msg, link, addr) -> None:
+        self._mission(self.sim.mission.on_clear_all, msg, link, addr)

@@ -17,9 +17,10 @@ LAT0_DEG, LON0_DEG, ALT0_M = 47.397742, 8.545594, 488.0
 EARTH_R = 6371000.0
 IDS = {name: getattr(mv, f"MAVLINK_MSG_ID_{name}") for name in (
     "ATTITUDE", "ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "GLOBAL_POSITION_INT", "ODOMETRY",
-    "HOME_POSITION", "SYS_STATUS", "EXTENDED_SYS_STATE", "BATTERY_STATUS", "VFR_HUD", "AUTOPILOT_VERSION")}
+    "HOME_POSITION", "SYS_STATUS", "EXTENDED_SYS_STATE", "BATTERY_STATUS", "VFR_HUD", "AUTOPILOT_VERSION",
+    "GPS_GLOBAL_ORIGIN")}
 NAMES = {v: k for k, v in IDS.items()}
-REQUEST_ONLY = ("AUTOPILOT_VERSION",)
+REQUEST_ONLY = ("AUTOPILOT_VERSION", "GPS_GLOBAL_ORIGIN")
 DEFAULT_HZ = {
     "api": {"ATTITUDE": 50.0, "ATTITUDE_QUATERNION": 50.0, "LOCAL_POSITION_NED": 30.0, "ODOMETRY": 30.0,
             "GLOBAL_POSITION_INT": 10.0, "HOME_POSITION": 0.5, "SYS_STATUS": 2.0,
@@ -134,6 +135,9 @@ def build(name: str, sim) -> object:
         lat, lon, alt = ned_to_geodetic(sim.home_ned)
         return mv.MAVLink_home_position_message(lat, lon, alt, *sim.home_ned, [1.0, 0.0, 0.0, 0.0],
                                                 0.0, 0.0, 0.0, int(round(t * 1e6)))
+    if name == "GPS_GLOBAL_ORIGIN":     # the EKF origin: local NED (0, 0, 0)
+        lat, lon, alt = ned_to_geodetic(np.zeros(3))
+        return mv.MAVLink_gps_global_origin_message(lat, lon, alt, int(round(t * 1e6)))
     if name == "SYS_STATUS":
         health = SENSORS | (PREARM_BIT if sim.prearm_ok() else 0)
         return mv.MAVLink_sys_status_message(SENSORS | PREARM_BIT, SENSORS | PREARM_BIT, health, 100,

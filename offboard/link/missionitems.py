@@ -135,7 +135,7 @@ def download_mission(url: str, *, timeout_s: float = 1.0, retries: int = 5, wait
                 s.mav.command_long_send(ts, tc, mv.MAV_CMD_REQUEST_MESSAGE, 0, msg_id, 0, 0, 0, 0, 0, 0)
                 got = False
                 for m in s.recv(timeout_s):
-                    if m.get_id() == msg_id:
+                    if m.get_msgId() == msg_id:
                         got = True
                         break
                 if got:

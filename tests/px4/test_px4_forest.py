@@ -3,6 +3,7 @@ the companion's defaults, judged on SIH's ground truth."""
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -67,7 +68,12 @@ def check_forest_flight(f) -> None:
     assert doc["truth_goal_error_in_hold_m"] < 2.0, doc
 
 
-@pytest.mark.parametrize("seed", range(10))
+# Six seeded forests in CI (each ~42 s of PX4 time); PX4_FORESTS=10 flies the ten of the README's
+# table, and scripts/px4_envelope_study.py flies them all with the head-on and envelope scenes.
+FOREST_SEEDS = range(int(os.environ.get("PX4_FORESTS", "6")))
+
+
+@pytest.mark.parametrize("seed", FOREST_SEEDS)
 def test_forest_pymavlink(seed):
     check_forest_flight(fly(f"forest_{seed}", "forest", seed=seed))
 

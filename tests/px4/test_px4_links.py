@@ -145,16 +145,20 @@ def test_forest_over_a_921600_serial_link_and_timesync_against_the_ulog():
     assert lk["messages_rx_hz"]["ODOMETRY"] >= 0.8 * lk["streams_asked_hz"]["ODOMETRY"], doc["link"]
     assert lk["rx_line_share"] <= 0.55, doc["link"]            # PX4 keeps to baud/20 on a serial port
     # TIMESYNC: our offset is PX4's own (from our answers to its requests) to a few ms: single samples
-    # spread by SITL's clock, which advances in SIH's 4 ms steps and runs 0.7-1.2 % slow under load
-    # (PX4's filtered estimate lags that drift: it is reported, its unfiltered samples are judged)
+    # spread by SITL's clock, which advances in SIH's 4 ms steps and runs slow under load: 0.7-1.2 %
+    # on a quiet machine, 4.4 % once with the serial line's shaper competing for 2 cores. Every bound
+    # below grows with that drift (ms per s of clock, |skew| / 1000): PX4's own filtered estimate lags
+    # it by about a second of drift (42 ms at 4.4 %), single samples by a tenth of one.
+    drift = abs(tsync["skew_ppm"]) * 1e-3
     assert tsync["px4_requests_answered"] > 50 and tsync["px4_samples_compared"] >= 3, tsync
     # (and PX4's samples carry the companion's answer latency, up to a control period: ~2-4 ms of bias)
-    assert abs(tsync["vs_px4_observed_ms"]["median"]) <= 5.0 and tsync["vs_px4_observed_ms"]["max_abs"] <= 15.0, tsync
-    assert abs(tsync["vs_px4_estimate_ms"]["median"]) <= 5.0, tsync
+    assert abs(tsync["vs_px4_observed_ms"]["median"]) <= 5.0 + 0.1 * drift, tsync
+    assert tsync["vs_px4_observed_ms"]["max_abs"] <= 15.0 + 2.0 * drift, tsync
+    assert abs(tsync["vs_px4_estimate_ms"]["median"]) <= 5.0 + 1.0 * drift, tsync
     # each setpoint PX4 logged is one the companion sent, found on PX4's clock through the offset
     assert tsync["setpoints_matched"] >= 0.7 * tsync["px4_rate_samples"], tsync
     # (the 1 Hz samples follow SITL's drifting clock to ~10 ms between them on a loaded machine)
-    assert -15.0 <= tsync["transit_ms"]["p5"] and tsync["transit_ms"]["p95"] <= 25.0, tsync
+    assert -15.0 - 0.1 * drift <= tsync["transit_ms"]["p5"] and tsync["transit_ms"]["p95"] <= 25.0 + 0.1 * drift, tsync
     assert -5.0 <= tsync["transit_ms"]["median"] <= 10.0, tsync
 
 
