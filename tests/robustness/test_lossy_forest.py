@@ -48,12 +48,11 @@ def _report(name, results):
     print(f"\n{name}: " + json.dumps(rows))
 
 
-@pytest.mark.timeout(480)
-def test_segment_10pct_loss_20ms_delay_20_seeds(tmp_path):
+def _segment_10pct(tmp_path, seeds):
     # two flights at a time (four processes on the two cores CI has): five at once starved each
     # lockstep pair of CPU under a parallel suite; the flights are lockstep, so only wall time grows
     with ThreadPoolExecutor(max_workers=2) as ex:
-        results = list(ex.map(lambda sd: _flight(tmp_path, sd, FAULTS_10), range(1, 21)))
+        results = list(ex.map(lambda sd: _flight(tmp_path, sd, FAULTS_10), seeds))
     _report("segment 10% loss", results)
     for r in results:
         assert r["rc"] == 0 and r["outcome"] == "reached", r
@@ -61,6 +60,18 @@ def test_segment_10pct_loss_20ms_delay_20_seeds(tmp_path):
         assert_setpoints_clean(r["sim"], PAPER)
         assert r["sim"]["nonfinite_state"] == 0
         assert 0.07 < r["dropped"]["in"] < 0.13 and 0.07 < r["dropped"]["out"] < 0.13, r["dropped"]
+
+
+@pytest.mark.timeout(240)
+def test_segment_10pct_loss_20ms_delay_6_seeds(tmp_path):
+    """Six loss seeds in CI (~6 s a flight); the twenty of the robustness study: the soak below."""
+    _segment_10pct(tmp_path, range(1, 7))
+
+
+@pytest.mark.soak
+@pytest.mark.timeout(480)
+def test_segment_10pct_loss_20ms_delay_20_seeds(tmp_path):
+    _segment_10pct(tmp_path, range(1, 21))
 
 
 @pytest.mark.timeout(240)
