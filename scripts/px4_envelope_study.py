@@ -63,13 +63,14 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(REPO / "out" / "px4_envelope"))
     ap.add_argument("--headon", type=int, default=20, help="seeded head-on trunks (seeds FIRST..FIRST+N-1)")
     ap.add_argument("--first-seed", type=int, default=0, help="the first head-on seed")
-    ap.add_argument("--forests", type=int, default=10, help="CI forests (seeds 0..N-1)")
+    ap.add_argument("--forests", type=int, default=10, help="seeded forests (seeds F..F+N-1; CI flies 0-5)")
+    ap.add_argument("--first-forest", type=int, default=0, help="the first forest seed F")
     ap.add_argument("--scenes", default="double_pillar,wall_gap,wall_square,ceiling_room,headon_trunk")
     ap.add_argument("--repeat", type=int, default=1, help="fly each scene this many times")
     a = ap.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    plan = [("headon", a.first_seed + k) for k in range(a.headon)] + [("forest", k) for k in range(a.forests)]
+    plan = [("headon", a.first_seed + k) for k in range(a.headon)] + [("forest", a.first_forest + k) for k in range(a.forests)]
     plan += [(s, r) for s in a.scenes.split(",") if s for r in range(a.repeat)]
     rows = []
     for scene, seed in plan:

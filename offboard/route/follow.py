@@ -13,7 +13,9 @@ At each update, for the vehicle at p:
   goal      D from p toward that point, or beyond it as far toward D as stays in line of sight
             (the route's end itself once it is in sight within D); when the vehicle has lost sight
             of that point (it sagged below a roof's edge), the farthest route point before it that
-            is in sight, or the route point nearest the vehicle, until it is back in view.
+            is in sight, or the route point nearest the vehicle, until it is back in view. "In
+            sight" for aiming: no nearer the grown surfaces than the comfort, or than the vehicle
+            already is, less 5 cm (in a tight gap the vehicle flies inside the comfort band).
 The goal is fixed between updates, so the law's V1 (or V2) about it is non-increasing between
 them; sigma_g only grows and the route is finite, so from the last update on the goal is the
 route's end and the law's own convergence applies. Pure: no clock, no I/O.
@@ -85,6 +87,15 @@ class RouteFollower:
             return False
         return segment_law_clearance(self.obs, p_ned, q_ned, self.step) >= self.los_clear_m
 
+    def in_sight(self, p_ned, q_ned, c_p: float) -> bool:
+        """Line of sight for aiming: the segment p -> q comes no nearer the law's grown surfaces
+        than the comfort `visible` asks, or than the vehicle already is (less 5 cm) where it flies
+        nearer than that (off the centre of a tight gap every segment from it starts inside the
+        comfort band: with `visible` alone the vehicle lost sight of the route ahead and stopped
+        in the gap on real PX4). A roof's edge between p and q still blocks it."""
+        thr = min(self.los_clear_m, c_p - 0.05)
+        return segment_law_clearance(self.obs, p_ned, q_ned, self.step) >= thr
+
     def update(self, p_ned) -> np.ndarray:
         """The subgoal for the vehicle at p (NED): toward the farthest route point in sight, at the
         distance D that makes the law settle at v_lim (beyond that point when it is nearer than D,
@@ -97,7 +108,8 @@ class RouteFollower:
         self.i_p += int(np.argmin(d))
         self.remaining_m = float(self.sigma[-1] - self.sigma[self.i_p] + np.min(d))
         ahead = self.sigma <= self.sigma[self.i_p] + self.look_m
-        s_gov = min(float(self.clear[self.i_p:][ahead[self.i_p:]].min()), law_clearance(self.obs, p, 5.0))
+        c_p = law_clearance(self.obs, p, 5.0)
+        s_gov = min(float(self.clear[self.i_p:][ahead[self.i_p:]].min()), c_p)
         self.v_lim = min(self.v_max, self.v_min + self.c_v * max(0.0, s_gov))
         D = pull_distance(self.v_lim, self.kp, self.L, self.kv, self.d_max)
         j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + max(D, self.look_m), side="right")) - 1
@@ -108,8 +120,10 @@ class RouteFollower:
             self.i_g = j
             self.switches += 1
         a = self.i_g                   # the point aimed at: i_g, or, when the vehicle lost sight of it
-        if not self.visible(p, self.pts[a]):     # (it sagged below a roof's edge), the farthest in sight
-            a = next((k for k in range(self.i_g - 1, self.i_p - 1, -1) if self.visible(p, self.pts[k])), self.i_p)
+        # (it sagged below a roof's edge), the farthest in sight
+        if not self.in_sight(p, self.pts[a], c_p):
+            a = next((k for k in range(self.i_g - 1, self.i_p - 1, -1) if self.in_sight(p, self.pts[k], c_p)),
+                     self.i_p)
         q = self.pts[a]
         dist = float(np.linalg.norm(q - p))
         if (a == n - 1 and dist <= D) or dist <= 1e-6 or a != self.i_g:
@@ -118,12 +132,12 @@ class RouteFollower:
             self.goal = p + (q - p) * (D / dist)
         else:                          # beyond q, as far toward D as stays in sight (else q itself)
             lo, hi = 1.0, D / dist
-            if self.visible(p, p + (q - p) * hi):
+            if self.in_sight(p, p + (q - p) * hi, c_p):
                 lo = hi
             else:
                 for _ in range(4):
                     mid = 0.5 * (lo + hi)
-                    if self.visible(p, p + (q - p) * mid):
+                    if self.in_sight(p, p + (q - p) * mid, c_p):
                         lo = mid
                     else:
                         hi = mid

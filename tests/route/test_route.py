@@ -121,3 +121,38 @@ def test_the_law_flies_the_route_with_V2_non_increasing_between_goal_changes():
     assert worst <= 1e-9, worst                  # non-increasing between switches (to rounding)
     assert 0 < len(tr.goal_changes) < 1000
     assert min(float(m.clearance_ned(p)) for p in tr.p_ned[::50]) > 0.0
+
+
+def test_off_centre_in_a_tight_gap_the_follower_still_aims_ahead():
+    """The 2 m gap between two walls at the companion's PX4 margin (0.75 m): a vehicle 5 cm from
+    the grown wall in the gap is inside the comfort band, so every segment from it starts
+    there. The goal must stay ahead along the route (real PX4: with the comfort test alone it fell
+    back to the route point beside the vehicle, which stopped in the gap and drifted to the margin),
+    and a roof's edge (wall between vehicle and route ahead) must still block it."""
+    m, s, g = _scenario("wall_gap")
+    margin = 0.75
+    route, _ = plan_for(m, margin, s, g)
+    growth, _ = fitted_margins(m, margin, [s, g])
+    obs = ObstacleSet.from_map(m, inflate_m=growth)
+    gains = load_gains(CONFIGS / "gains" / "sih_rate.yaml")
+    f = RouteFollower(route, obs, kp=gains.kp, L=gains.goal_saturation_m, kv=gains.kv, v_max=2.0,
+                      v_min=gains.route_v_min_mps, c_v=gains.route_speed_per_m)
+    wps = route.waypoints_ned
+    # the route sample where the route is tightest: the gap
+    k = int(np.argmin(f.clear))
+    q, along = f.pts[k], f.pts[min(len(f.pts) - 1, k + 1)] - f.pts[max(0, k - 1)]
+    from offboard.route.planner import law_clearance
+    # the point off the centre line, across the route, 3-8 cm from the grown surfaces
+    u = along / np.linalg.norm(along)
+    offs = [q + r * (np.cos(a) * e1 + np.sin(a) * e2) for e1, e2 in [tuple(np.linalg.svd(u[None])[2][1:])]
+            for r in np.arange(0.02, 0.6, 0.02) for a in np.linspace(0, 2 * np.pi, 24, endpoint=False)]
+    near = [x for x in offs if 0.03 <= law_clearance(obs, x, 5.0) <= 0.08]
+    assert near, "no point 3-8 cm from the grown surfaces beside the gap"
+    p = near[0]
+    assert law_clearance(obs, p, 5.0) < f.los_clear_m                   # inside the comfort band
+    for x in f.pts[:k:4]:
+        f.update(x)                                 # flown up to the gap along the route
+    goal = f.update(p)
+    ahead = float(np.dot(goal - p, along))
+    assert ahead > 0.2, (goal, p)                   # aims forward along the gap, not beside the vehicle
+    assert np.linalg.norm(goal - wps[-1]) < np.linalg.norm(p - wps[-1])
