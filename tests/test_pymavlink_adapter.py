@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ast
 import os
+import random
 import socket
 import time
 from pathlib import Path
@@ -130,7 +131,8 @@ def test_parser_state_is_clean_for_each_datagram():
     good = dialect.MAVLink_heartbeat_message(2, 12, 0, 0, 3, 3).pack(enc)
     assert p.parse(good[:7]) == []                    # truncated: nothing, and nothing kept
     assert [m.get_type() for m in p.parse(good)] == ["HEARTBEAT"]
-    assert p.parse(os.urandom(40)) == [] or True      # garbage never raises
+    junk = random.Random(7).randbytes(40) + b"\xfd" + random.Random(8).randbytes(30)   # a false start
+    assert p.parse(junk) == []                        # garbage never raises, never decodes
     assert [m.get_type() for m in p.parse(good + good)] == ["HEARTBEAT", "HEARTBEAT"]
 
 

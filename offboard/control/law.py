@@ -6,7 +6,7 @@ thrust axis e and the known external force f. Equations as in IMPLEMENTER_NOTES.
 
 Two closures are provided:
   torque_command  the paper's full chain: inputs tau and u_ddot, Lyapunov function V2 (13);
-  rate_command    the chain stopped one stage early (RATE_LOOP_NOTES.md, mapping (c)):
+  rate_command    the chain stopped one stage early (mapping (c) of the rate-loop study, ../shared/paper/RATE_LOOP_NOTES.md):
                   inputs omega (perpendicular to e) and u_dot, Lyapunov function V1.
 Known external force: f = m g_vec - c_d p_dot (+ an estimate f_hat of the unmodelled force for the
 rate-level companion: observer.py). Drag makes the law cancel c_d p_dot, so the damping applied
@@ -249,7 +249,7 @@ def lyapunov_v2(p_ned, v_ned, R_ned_frd, omega_frd, u, u_dot, p_goal_ned, P, obs
 
 def rate_command(p_ned, v_ned, R_ned_frd, u, p_goal_ned, P: LawParams, obs: ObstacleSet,
                  f_hat_ned=None) -> RateCommand:
-    """Mapping (c): omega = e x c1 / u, u_dot = e . c1 with c1 = R^T a_d (RATE_LOOP_NOTES.md).
+    """Mapping (c): omega = e x c1 / u, u_dot = e . c1 with c1 = R^T a_d (the rate-loop study, ../shared/paper/RATE_LOOP_NOTES.md).
 
     `u` is the companion's own thrust state (N), `f_hat_ned` an estimate of the unmodelled
     force (observer.py), treated as constant. Compiled; `rate_command_reference`
