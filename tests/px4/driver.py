@@ -28,6 +28,7 @@ from .scenes import headon_around_home, scene_around_home
 
 ACTION_AFTER_FLY_S = 8.0      # takeover / kill / stale: this long after the companion enters `fly`
 OBSERVE_AFTER_S = {"forest": 6.0, "hover": 3.0, "takeover": 8.0, "kill": 14.0, "stale": 10.0, "mission": 12.0}
+MISSION_HEIGHT_M = {"rooms_doors": 1.8}
 MISSION_VIA = {   # from the start, (east, north) m: room 1, its door, room 2, the other door, room 3
     "rooms_doors": [(3.0, 0.0), (6.0, 3.5), (11.0, 0.0), (16.0, -3.5), (19.0, -2.0)],
 }
@@ -163,8 +164,10 @@ def main(argv=None) -> int:
             doc, start, goal = forest_around_home(a.seed, home_ned=(home[0], home[1], 0.0))
         elif a.scene == "headon":
             doc, start, goal = headon_around_home(a.seed, home_ned=(home[0], home[1], 0.0))
-        else:
-            doc, start, goal = scene_around_home(a.scene, home_ned=(home[0], home[1], 0.0))
+        else:     # a mission through rooms: 1.8 m, above the rooms' mid-height (EKF2's height error on
+            # SIH reached 0.75 m: at the scenario's 1.5 m the truth came to 0.35 m above the floor)
+            doc, start, goal = scene_around_home(a.scene, home_ned=(home[0], home[1], 0.0),
+                                                 height_m=MISSION_HEIGHT_M.get(a.scene) if a.case == "mission" else None)
         meta["scene"] = a.scene
         if a.case == "hover":
             goal = start
