@@ -13,6 +13,11 @@ from .test_px4_forest import FAILSAFE_MODES, RADIUS_M
 CONTROL_PERIOD_S = 0.01          # the companion's default 100 Hz
 PX4_HEARTBEAT_S = 1.0            # PX4 sends HEARTBEAT at 1 Hz whatever is asked
 COM_OF_LOSS_T_S = 1.0            # PX4 v1.16 default
+# PX4's failsafe seen on the GCS link after the companion's last setpoint: COM_OF_LOSS_T, PX4's
+# fixed delay, then up to one 1 Hz HEARTBEAT. Measured over 20 kills (scripts/px4_kill_study.py):
+# min 1.152, median 1.529, p95 1.896, max 1.986 s; once 2.37 s on a loaded machine (issue 19).
+# Bounds: never before the timeout, at most the largest seen + 0.5 s (0.13 s beyond the loaded one).
+FAILSAFE_AFTER_LAST_SETPOINT_S = (COM_OF_LOSS_T_S - 0.05, 1.986 + 0.5)
 
 
 def _first_mode_after(f, t0: float, exclude=("OFFBOARD",)):
@@ -76,7 +81,8 @@ def test_companion_killed_mid_flight_px4_failsafe_follows():
     assert doc["last_setpoint_after_kill_s"] <= CONTROL_PERIOD_S + 0.01, doc
     assert fs is not None, f.gcs["modes"]
     # COM_OF_LOSS_T after the last setpoint, seen in the next 1 Hz heartbeat.
-    assert COM_OF_LOSS_T_S - 0.2 <= doc["failsafe_after_last_setpoint_s"] <= COM_OF_LOSS_T_S + PX4_HEARTBEAT_S + 0.3, doc
+    lo, hi = FAILSAFE_AFTER_LAST_SETPOINT_S
+    assert lo <= doc["failsafe_after_last_setpoint_s"] <= hi, doc
     assert descent > 1.0, doc                      # PX4's no-RC failsafe descends (COM_OBL_RC_ACT 0)
 
 
@@ -93,5 +99,6 @@ def test_stale_telemetry_stops_the_stream_and_px4_takes_over():
     stale_s = 0.5                                  # MissionConfig.stale_s, from the last state message
     assert stale_s - 0.05 <= doc["last_setpoint_after_freeze_s"] <= stale_s + 2 * CONTROL_PERIOD_S + 0.05, doc
     assert fs is not None
-    assert COM_OF_LOSS_T_S - 0.2 <= doc["failsafe_after_last_setpoint_s"] <= COM_OF_LOSS_T_S + PX4_HEARTBEAT_S + 0.3, doc
+    lo, hi = FAILSAFE_AFTER_LAST_SETPOINT_S
+    assert lo <= doc["failsafe_after_last_setpoint_s"] <= hi, doc
     assert f.setpoints_ok()

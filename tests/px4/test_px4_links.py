@@ -16,10 +16,10 @@ import pytest
 
 from .conftest import ARTIFACTS, LAUNCHER, REPO, unavailable
 from .judge import Flight
+from .test_px4_faults import FAILSAFE_AFTER_LAST_SETPOINT_S
 from .test_px4_forest import FAILSAFE_MODES, RADIUS_M, figures
 
 PX4_HEARTBEAT_S = 1.0
-COM_OF_LOSS_T_S = 1.0
 
 
 def _socat_missing():
@@ -270,7 +270,8 @@ def test_the_daemon_killed_mid_flight_and_restarted_by_its_unit():
                   modes_after_kill=modes_after, setpoints_after_restart=f.meta["setpoints_after_restart"])
     assert f.meta["killed_rc"] == -9                  # a crash: Restart=on-failure restarts it
     assert fs is not None and fs[1] in FAILSAFE_MODES | {"AUTO.LOITER"}, f.gcs["modes"]
-    assert COM_OF_LOSS_T_S - 0.2 <= doc["failsafe_after_last_setpoint_s"] <= COM_OF_LOSS_T_S + PX4_HEARTBEAT_S + 0.3
+    lo, hi = FAILSAFE_AFTER_LAST_SETPOINT_S         # the 20-kill distribution (test_px4_faults)
+    assert lo <= doc["failsafe_after_last_setpoint_s"] <= hi
     # the first status after the restart is the vehicle as it is, and the daemon stays out of it
     assert st["link"] is True and st["phase"] == "idle" and st["mode"] != "OFFBOARD", st
     assert st["position"] is not None and st["landed_state"] in ("in_air", "landing", "on_ground"), st
