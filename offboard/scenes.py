@@ -122,8 +122,8 @@ def city(seed: int) -> dict:
     return {"version": 2, "frame": "ENU", "ground": {"z": 0.0}, "obstacles": obstacles}
 
 
-BIG_CITY_START = (-95.0, -95.0, 2.0)
-BIG_CITY_GOAL = (95.0, 95.0, 2.0)
+BIG_CITY_START = (-97.5, -97.5, 2.0)      # on the border streets (5 m wide) at the two corners
+BIG_CITY_GOAL = (97.5, 97.5, 2.0)
 
 
 def big_city(seed: int, size_m: float = 200.0, block_m: float = 40.0, street_m: float = 10.0,

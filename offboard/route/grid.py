@@ -179,18 +179,54 @@ def _mark_spheres(occ, lo, h, center, radius, growth, comfort):
 
 
 @njit(**_OPT)
+def _mark_plane(occ, lo, h, o, nrm, growth, comfort):
+    """A half-space (distance (p - o) . n): along each column of voxels the distance is linear
+    in k, so only the voxels within growth + comfort of it are visited (the grid is clipped to
+    the bounds: that is a few layers per face, not the whole grid)."""
+    nx, ny, nz = occ.shape
+    thr = growth + comfort
+    dk = h * nrm[2]
+    p = np.empty(3)
+    for i in range(nx):
+        for j in range(ny):
+            base = ((lo[0] + h * i - o[0]) * nrm[0] + (lo[1] + h * j - o[1]) * nrm[1]
+                    + (lo[2] - o[2]) * nrm[2])
+            if abs(dk) < 1e-12:
+                if base >= thr:
+                    continue
+                k0, k1 = 0, nz - 1
+            elif dk > 0.0:                  # distance grows with k: k < (thr - base) / dk
+                k0, k1 = 0, min(nz - 1, int(math.floor(min(max((thr - base) / dk, -1.0), float(nz)))))
+            else:                           # distance falls with k: k > (thr - base) / dk
+                k0, k1 = max(0, int(math.ceil(min(max((thr - base) / dk, -1.0), float(nz))))), nz - 1
+            for k in range(k0, k1 + 1):
+                p[0], p[1], p[2] = lo[0] + h * i, lo[1] + h * j, lo[2] + h * k
+                _set(occ, i, j, k, geo.plane_distance(p, o, nrm), growth, comfort)
+
+
+@njit(**_OPT)
 def _mark_prims(occ, lo, h, kind, center, axes, half, radius, rbound, growth, comfort):
-    big = np.array([1e30, 1e30, 1e30])
     for n in range(kind.shape[0]):
         if kind[n] == geo.PLANE:
-            i0, i1, j0, j1, k0, k1 = _mark_box_region(occ, lo, h, -big, big)
-        else:
-            reach = rbound[n] + growth[n] + comfort + h
-            i0, i1, j0, j1, k0, k1 = _mark_box_region(occ, lo, h, center[n] - reach, center[n] + reach)
+            _mark_plane(occ, lo, h, center[n], axes[n][:, 2], growth[n], comfort)
+            continue
+        else:                  # the primitive's axis-aligned box (|A| half + r) widened by the reach
+            ext = np.empty(3)
+            for r in range(3):
+                ext[r] = min(rbound[n], abs(axes[n][r, 0]) * half[n][0] + abs(axes[n][r, 1]) * half[n][1]
+                             + abs(axes[n][r, 2]) * half[n][2] + radius[n]) + growth[n] + comfort + h
+            i0, i1, j0, j1, k0, k1 = _mark_box_region(occ, lo, h, center[n] - ext, center[n] + ext)
+        # an axis-aligned box's own voxels are blocked whatever the growth: no distance needed there
+        ci0, ci1, cj0, cj1, ck0, ck1 = 1, 0, 1, 0, 1, 0
+        if kind[n] == geo.BOX and abs(axes[n][0, 0]) == 1.0 and abs(axes[n][1, 1]) == 1.0 and abs(axes[n][2, 2]) == 1.0:
+            ci0, ci1, cj0, cj1, ck0, ck1 = _mark_box_region(occ, lo, h, center[n] - half[n], center[n] + half[n])
         p = np.empty(3)
         for i in range(i0, i1 + 1):
             for j in range(j0, j1 + 1):
                 for k in range(k0, k1 + 1):
+                    if ci0 <= i <= ci1 and cj0 <= j <= cj1 and ck0 <= k <= ck1:
+                        occ[i, j, k] = 2
+                        continue
                     p[0], p[1], p[2] = lo[0] + h * i, lo[1] + h * j, lo[2] + h * k
                     _set(occ, i, j, k, geo.prim_distance(p, kind[n], center[n], axes[n], half[n], radius[n]),
                          growth[n], comfort)

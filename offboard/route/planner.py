@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .grid import BLOCKED, NEAR, VoxelGrid, build_grid, grid_extent, mark_ball
-from .search import astar, segment_clear
+from .search import TIE, astar, segment_clear
 
 
 class NoRouteError(ValueError):
@@ -37,6 +37,11 @@ class RouteParams:
     check_step_m: float = 0.05     # exact segment check: sample spacing
     min_clear_m: float = 0.05      # ... clearance kept from the law's grown surfaces
     max_expansions: int = 60_000_000
+    # above this many voxels (a city, not a scene) A*'s heuristic is weighted: the path then costs
+    # at most large_grid_weight x the cheapest on the grid, and the search expands far fewer voxels
+    # (the 200 m city: 277 k instead of 1.37 M; its route 1.125x the straight line, a lower bound)
+    large_grid_voxels: int = 8_000_000
+    large_grid_weight: float = 1.25
 
 
 @dataclass
@@ -80,6 +85,26 @@ def segment_law_clearance(obs, a, b, step: float, reach: float = 2.0) -> float:
     return best
 
 
+def segment_law_clear(obs, a, b, step: float, need: float, reach: float = 2.0) -> bool:
+    """segment_law_clearance(a, b) >= need, by sphere tracing: from a sample with clearance c the
+    next is max(step, (c - need) / 2) further on (a distance changes by at most its length along
+    the segment; the half is a factor 2 of room for the law's smoothed surfaces). The same answer
+    as sampling every `step`, with far fewer samples along a long open segment."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    L = float(np.linalg.norm(b - a))
+    if L <= 0.0:
+        return law_clearance(obs, a, reach) >= need
+    u, s = (b - a) / L, 0.0
+    while True:
+        reach = max(reach, need + 2 * step)
+        c = law_clearance(obs, a + min(s, L) * u, reach)
+        if c < need:
+            return False
+        if s >= L:
+            return True
+        s += max(step, 0.5 * ((c if math.isfinite(c) else reach) - need))   # inf: nothing within reach
+
+
 def _free_voxel_near(grid: VoxelGrid, p, max_r: int = 3):
     """The voxel of p, or the nearest non-blocked voxel within max_r voxels (start and goal may
     sit in a voxel whose centre is blocked when they are close to a surface)."""
@@ -113,7 +138,7 @@ def _shortcut(grid: VoxelGrid, obs, pts: np.ndarray, P: RouteParams) -> np.ndarr
             if not segment_clear(grid.occ, grid.origin_ned, grid.h, pts[i], pts[j], allow_near):
                 continue
             need = max(P.min_clear_m, 0.8 * min(P.comfort_m, float(c_pts[i:j + 1].min())))
-            if segment_law_clearance(obs, pts[i], pts[j], P.check_step_m, reach) >= need:
+            if segment_law_clear(obs, pts[i], pts[j], P.check_step_m, need, reach):
                 j_best = j
                 break
         out.append(pts[j_best])
@@ -142,8 +167,9 @@ def plan_route(obstacle_map, obs, growth, start_ned, goal_ned, params: RoutePara
         which = "start" if vs is None else "goal"
         raise NoRouteError(f"the {which} is inside the grown obstacles or the route's floor "
                            f"({P.floor_m:g} m above the ground) on the {h:g} m grid")
+    weight = P.large_grid_weight if grid.occ.size > P.large_grid_voxels else TIE
     path, expanded = astar(grid.occ, np.array(vs, np.int64), np.array(vg, np.int64), P.near_cost,
-                           P.max_expansions)
+                           P.max_expansions, weight)
     if len(path) == 0:
         raise NoRouteError(f"no collision-free route on the {h:g} m grid ({expanded} voxels searched)")
     pts = np.vstack([start, grid.origin_ned + h * path.astype(float), goal])

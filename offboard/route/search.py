@@ -1,8 +1,13 @@
 """A* on the voxel grid (26-connected, compiled) and line of sight between points of the grid.
 
-Edge cost: the step's length, times (1 + near_cost) when it ends in a NEAR voxel. The heuristic
-is the Euclidean distance to the goal (admissible for these costs), so the path found is the
-cheapest on the grid. Voxels are numbered i * ny * nz + j * nz + k.
+Edge cost: the step's length, times (1 + near_cost) when it ends in a NEAR voxel. The heuristic is
+the 26-connected grid distance to the goal in free space (a + (sqrt2 - 1) b + (sqrt3 - sqrt2) c
+for the sorted axis offsets a >= b >= c: admissible and consistent for these costs, and tighter
+than the Euclidean distance, with which the 200 m city expanded 4 M voxels rather than 1.4 M),
+times `weight`: 1 + 1e-3 by default, to break ties toward the goal, so the path found costs at
+most 1.001x the cheapest on the grid; a larger weight (planner.RouteParams) bounds it by weight x
+the cheapest and expands far fewer voxels.
+Voxels are numbered i * ny * nz + j * nz + k.
 """
 from __future__ import annotations
 
@@ -12,6 +17,22 @@ import numpy as np
 from numba import njit
 
 _OPT = dict(cache=True, fastmath=False, nogil=True)
+
+
+SQ2M1, SQ3MSQ2, TIE = math.sqrt(2.0) - 1.0, math.sqrt(3.0) - math.sqrt(2.0), 1.0 + 1e-3
+
+
+@njit(**_OPT)
+def _octile(x, y, z):
+    """The 26-connected grid distance over free voxels between offsets (x, y, z) >= 0."""
+    a, b, c = x, y, z
+    if a < b:
+        a, b = b, a
+    if b < c:
+        b, c = c, b
+    if a < b:
+        a, b = b, a
+    return a + SQ2M1 * b + SQ3MSQ2 * c
 
 
 @njit(**_OPT)
@@ -50,7 +71,7 @@ def _pop(heap_f, heap_v, n):
 
 
 @njit(**_OPT)
-def astar(occ, start, goal, near_cost, max_expansions):
+def astar(occ, start, goal, near_cost, max_expansions, weight=TIE):
     """Cheapest 26-connected path of free (or near) voxels from `start` to `goal` (index
     triples). Returns (path (n, 3) int64 voxel indices, start first; empty if none), expanded
     count. The start and goal voxels must not be BLOCKED (the caller checks)."""
@@ -109,8 +130,7 @@ def astar(occ, start, goal, near_cost, max_expansions):
             if ng < g[w]:
                 g[w] = ng
                 parent[w] = v
-                hx, hy, hz = a - gi, b - gj, d - gk
-                f = ng + math.sqrt(hx * hx + hy * hy + hz * hz)
+                f = ng + _octile(abs(a - gi), abs(b - gj), abs(d - gk)) * weight
                 if n >= heap_f.shape[0]:           # grow the heap
                     nf = np.empty(2 * heap_f.shape[0], np.float64)
                     nv = np.empty(2 * heap_f.shape[0], np.int64)

@@ -156,3 +156,19 @@ def test_off_centre_in_a_tight_gap_the_follower_still_aims_ahead():
     ahead = float(np.dot(goal - p, along))
     assert ahead > 0.2, (goal, p)                   # aims forward along the gap, not beside the vehicle
     assert np.linalg.norm(goal - wps[-1]) < np.linalg.norm(p - wps[-1])
+
+
+def test_the_200_m_city_has_a_route_near_the_straight_line():
+    """Issue 18's planning benchmark (offboard.scenes.big_city: 200 x 200 x 30 m, 2.5 m doors), at
+    the default margin: a route exists, is collision-free on the map's exact geometry, and is within
+    1.25x of the straight line (a lower bound on the shortest path), though the grid is large
+    enough for A*'s weighted heuristic. Its planning time is `offboard bench`'s figure."""
+    from offboard import scenes
+    from offboard.config.maps import parse_map
+    m = parse_map(scenes.big_city(7), "<city>").with_ground_default(9.81)
+    s = m.from_map_frame(np.array(scenes.BIG_CITY_START, float))
+    g = m.from_map_frame(np.array(scenes.BIG_CITY_GOAL, float))
+    route, _ = plan_for(m, 0.75, s, g)
+    growth, _ = fitted_margins(m, 0.75, [s, g])
+    assert route.length_m <= 1.25 * float(np.linalg.norm(g - s)), route.length_m
+    assert _exact_route_clearance(m, route.waypoints_ned, growth, step=0.05) > 0.0
