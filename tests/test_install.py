@@ -68,6 +68,9 @@ def test_wheel_installed_elsewhere_flies_the_bundled_forest(tmp_path):
     doc = json.loads((empty / "summary.json").read_text())
     assert doc["reached"] is True and doc["collisions"] == 0, r.stdout
     assert doc["lockstep"] is True
+    # issue 17's arrival: within the scenario's 0.1 m on the simulator's truth, the certificate clean
+    assert doc["final_error_truth_m"] <= 0.1 and doc["certificate"]["cert_clean"] is True, \
+        (doc["final_error_truth_m"], doc["certificate"])
     for key in ("vehicle", "gains", "map"):          # the bundled configs, inside the install
         assert Path(doc[key]).is_relative_to(site), (key, doc[key])
     assert sorted(p.name for p in empty.iterdir()) == ["log.csv", "summary.json"]

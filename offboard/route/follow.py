@@ -10,12 +10,12 @@ At each update, for the vehicle at p:
             kv at v_lim: pull(D) = kv v_lim, capped at d_max;
   sigma_g   max(previous sigma_g, the farthest sample within sigma_p + max(D, look_m) in line of
             sight of p): the route point aimed at;
-  goal      D from p toward that point, or beyond it as far toward D as stays in line of sight
-            (the route's end itself once it is in sight within D); when the vehicle has lost sight
-            of that point (it sagged below a roof's edge), the farthest route point before it that
-            is in sight, or the route point nearest the vehicle, until it is back in view. "In
-            sight" for aiming: no nearer the grown surfaces than the comfort, or than the vehicle
-            already is, less 5 cm (in a tight gap the vehicle flies inside the comfort band).
+  goal      D from p toward that point, or beyond it as far toward D as stays clear of the
+            grown surfaces (the route's end itself once it is in sight within D); when the line
+            to that point crosses a grown surface (the vehicle sagged below a roof's edge), the
+            farthest route point before it that is clear, or the route point nearest the
+            vehicle, until it is back in view ("clear": by 5 cm, or by what the vehicle already
+            keeps, less 5 cm).
 The goal is fixed between updates, so the law's V1 (or V2) about it is non-increasing between
 them; sigma_g only grows and the route is finite, so from the last update on the goal is the
 route's end and the law's own convergence applies. Pure: no clock, no I/O.
@@ -87,14 +87,15 @@ class RouteFollower:
             return False
         return segment_law_clearance(self.obs, p_ned, q_ned, self.step) >= self.los_clear_m
 
-    def in_sight(self, p_ned, q_ned, c_p: float) -> bool:
-        """Line of sight for aiming: the segment p -> q comes no nearer the law's grown surfaces
-        than the comfort `visible` asks, or than the vehicle already is (less 5 cm) where it flies
-        nearer than that (off the centre of a tight gap every segment from it starts inside the
-        comfort band: with `visible` alone the vehicle lost sight of the route ahead and stopped
-        in the gap on real PX4). A roof's edge between p and q still blocks it."""
-        thr = min(self.los_clear_m, c_p - 0.05)
-        return segment_law_clearance(self.obs, p_ned, q_ned, self.step) >= thr
+    def not_into(self, p_ned, q_ned, c_p: float) -> bool:
+        """The segment p -> q stays out of the law's grown surfaces (by 5 cm, or by what the
+        vehicle already keeps, less 5 cm): whether the vehicle still sees the point it aims at,
+        and how far beyond it the goal may go. Not the comfort band `visible` asks of new aim
+        points: among trees the line from the vehicle passes inside it all the time (the
+        Quickstart lost 6.5 s falling back), and off the centre of a tight gap every line from
+        the vehicle starts inside it (on real PX4 the vehicle stopped in the gap and drifted to
+        the margin). A roof's edge between them still blocks it."""
+        return segment_law_clearance(self.obs, p_ned, q_ned, self.step) >= min(0.05, c_p - 0.05)
 
     def update(self, p_ned) -> np.ndarray:
         """The subgoal for the vehicle at p (NED): toward the farthest route point in sight, at the
@@ -121,8 +122,8 @@ class RouteFollower:
             self.switches += 1
         a = self.i_g                   # the point aimed at: i_g, or, when the vehicle lost sight of it
         # (it sagged below a roof's edge), the farthest in sight
-        if not self.in_sight(p, self.pts[a], c_p):
-            a = next((k for k in range(self.i_g - 1, self.i_p - 1, -1) if self.in_sight(p, self.pts[k], c_p)),
+        if not self.not_into(p, self.pts[a], c_p):
+            a = next((k for k in range(self.i_g - 1, self.i_p - 1, -1) if self.not_into(p, self.pts[k], c_p)),
                      self.i_p)
         q = self.pts[a]
         dist = float(np.linalg.norm(q - p))
@@ -132,12 +133,12 @@ class RouteFollower:
             self.goal = p + (q - p) * (D / dist)
         else:                          # beyond q, as far toward D as stays in sight (else q itself)
             lo, hi = 1.0, D / dist
-            if self.in_sight(p, p + (q - p) * hi, c_p):
+            if self.not_into(p, p + (q - p) * hi, c_p):
                 lo = hi
             else:
                 for _ in range(4):
                     mid = 0.5 * (lo + hi)
-                    if self.in_sight(p, p + (q - p) * mid, c_p):
+                    if self.not_into(p, p + (q - p) * mid, c_p):
                         lo = mid
                     else:
                         hi = mid
