@@ -58,6 +58,19 @@ def _write_json(path: Path, doc) -> None:
     path.write_text(json.dumps(doc, indent=1, default=float) + "\n")
 
 
+def write_flight_record(out: Path, meta: dict, truth, gcs) -> None:
+    """meta.json, truth.json (SIH's truth rows) and gcs.json (what the GCS link saw): what
+    judge.Flight.load reads, written by both drivers."""
+    _write_json(out / "meta.json", meta)
+    _write_json(out / "truth.json", {"columns": ["t_wall", "time_s", "lat", "lon", "alt", "vn", "ve",
+                                                 "vd", "qw", "qx", "qy", "qz", "p", "q", "r"],
+                                     "rows": truth.rows})
+    _write_json(out / "gcs.json", {"modes": gcs.modes, "landed": gcs.landed, "origin": gcs.origin,
+                                   "events": gcs.events, "acks": gcs.acks,
+                                   "statustext": gcs.statustext, "estimate": gcs.estimate,
+                                   "attitude": gcs.attitude})
+
+
 class Companion:
     """`offboard fly` as a subprocess; its JSON event lines (stderr) are kept with receive times."""
 
@@ -212,14 +225,7 @@ def main(argv=None) -> int:
         for part in (relay, truth, gcs):
             if part is not None:
                 part.stop()
-        _write_json(out / "meta.json", meta)
-        _write_json(out / "truth.json", {"columns": ["t_wall", "time_s", "lat", "lon", "alt", "vn", "ve",
-                                                     "vd", "qw", "qx", "qy", "qz", "p", "q", "r"],
-                                         "rows": truth.rows})
-        _write_json(out / "gcs.json", {"modes": gcs.modes, "landed": gcs.landed, "origin": gcs.origin,
-                                       "events": gcs.events, "acks": gcs.acks,
-                                       "statustext": gcs.statustext, "estimate": gcs.estimate,
-                                       "attitude": gcs.attitude})
+        write_flight_record(out, meta, truth, gcs)
         if relay is not None:
             _write_json(out / "relay.json", {"setpoints": relay.setpoints, "to_companion": relay.to_companion,
                                              "dropped_while_frozen": relay.dropped_while_frozen})

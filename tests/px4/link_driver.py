@@ -29,7 +29,7 @@ import yaml
 
 from tests.link.serialrig import PtyPair, SerialLine
 
-from .driver import OBSERVE_AFTER_S, Companion, _write_json
+from .driver import OBSERVE_AFTER_S, Companion, _write_json, write_flight_record
 from .forests import forest_around_home
 from .rig import PX4_API_PORT, Gcs, Truth, _Listener, free_udp_port
 
@@ -271,14 +271,7 @@ def main(argv=None) -> int:
                 part.stop()
         if rgcs is not None:
             meta["router_gcs"] = {"heartbeats": rgcs.heartbeats, "modes": rgcs.modes, "acks": rgcs.acks}
-        _write_json(out / "meta.json", meta)
-        _write_json(out / "truth.json", {"columns": ["t_wall", "time_s", "lat", "lon", "alt", "vn", "ve",
-                                                     "vd", "qw", "qx", "qy", "qz", "p", "q", "r"],
-                                         "rows": truth.rows})
-        _write_json(out / "gcs.json", {"modes": gcs.modes, "landed": gcs.landed, "origin": gcs.origin,
-                                       "events": gcs.events, "acks": gcs.acks,
-                                       "statustext": gcs.statustext, "estimate": gcs.estimate,
-                                       "attitude": gcs.attitude})
+        write_flight_record(out, meta, truth, gcs)
         if companion is not None:
             _write_json(out / "companion_events.json", companion.events)
 
