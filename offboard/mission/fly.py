@@ -189,7 +189,7 @@ def run_fly(a, log) -> int:
         mission.progress = ProgressMonitor(inp.gains.stall_window_s, inp.gains.stall_progress_m)
         if stream is not None:
             from ..sense.onboard import OnboardMap
-            mission.onboard = OnboardMap(stream, inp.obstacle_map)
+            mission.onboard = OnboardMap(stream, inp.obstacle_map, extrude=a.sense == "range")
             mission.face_travel = a.sense in ("depth", "both")
         mission.shown = shown
         mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle),
@@ -199,9 +199,9 @@ def run_fly(a, log) -> int:
             mission.set_path(list(zip(points, followers)))
         if route is not None:
 
-            def replan(p_ned, avoid, _m=inp.obstacle_map, _margin=safety_margin(a, inp.vehicle)):
-                from .routing import plan_for
-                r, _ = plan_for(_m, _margin, p_ned, goal_ned, avoid=avoid)
+            def replan(p_ned, avoid, _margin=safety_margin(a, inp.vehicle)):
+                from .routing import plan_for  # on what is known now: the prior map and what was sensed
+                r, _ = plan_for(mission.map, _margin, p_ned, goal_ned, avoid=avoid)
                 return follower_for(r, ctl, inp.gains)
             mission.replan = replan
         _install_signals(mission)

@@ -139,6 +139,7 @@ class Mission:
         self._t_route = -1e9
         self.height = RangeHeight(obstacle_map)   # the rangefinder's correction of PX4's height
         self.onboard = None            # optional sense.onboard.OnboardMap: the map the sensors build
+        self._t_sensed_replan = -1e9
         self.face_travel = False       # turn the nose toward the subgoal (a forward-looking sensor)
         self.shown = None              # optional sense.px4out.ObstacleDistanceOut: what PX4 is shown
 
@@ -308,11 +309,34 @@ class Mission:
             self.ctl.set_map(m)
             if self.follower is not None:
                 self.follower.obs = self.ctl.obstacles
+                self.follower.sight_prior_only = True
+                self._replan_if_blocked(s)
         if self.face_travel and s.has_position and self.phase in (CLIMB, FLY):
             aim = self.goal_ned if self.phase == CLIMB else self.target_ned   # climbing: turn to the goal already
             d = np.asarray(aim, float)[:2] - s.p_ned[:2]
             if float(np.hypot(*d)) > 1.0:
                 self.ctl.yaw_ref_rad = math.atan2(float(d[1]), float(d[0]))
+
+    SENSED_REPLAN_EVERY_S = 1.0   # at most one replan on what was sensed this often (mission time)
+
+    def _replan_if_blocked(self, s) -> None:
+        """Sensing: the route ahead now enters a sensed obstacle's grown surface: replan from here
+        on what is known now (docs/SENSING.md). No route on it: fly on (the law goes round what
+        it sees; the stall monitor has the last word)."""
+        t = self.mission_t()
+        if (self.replan is None or not s.has_position or t - self._t_sensed_replan < self.SENSED_REPLAN_EVERY_S
+                or not self.follower.blocked_ahead()):
+            return
+        self._t_sensed_replan = t
+        try:
+            f = self.replan(np.array(s.p_ned, float), list(self._avoid))
+        except ValueError:
+            self.onboard.counts["replans_failed"] = self.onboard.counts.get("replans_failed", 0) + 1
+            return
+        f.obs, f.sight_prior_only = self.ctl.obstacles, True
+        self.follower = f
+        self._t_route = -1e9
+        self.onboard.counts["replans"] = self.onboard.counts.get("replans", 0) + 1
 
     def _stop_and_classify(self, why: str) -> None:
         """Telemetry stopped: stop streaming at once (PX4's failsafe takes over), then tell

@@ -1,26 +1,32 @@
 """The sensed map in flight: scans and frames in (SensorStream), the on-board voxel map updated
 with the estimate's pose at each capture, and every `every_s` the obstacle map the law flies on:
-the prior map (if any) plus the occupied voxels within `radius_m`, merged into vertical boxes."""
+the prior map (if any) plus the occupied voxels within `radius_m` (and `band_m` of the vehicle's
+height), fitted as one box per object (objects.py)."""
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 
 import numpy as np
 
 from .. import geometry as geo
-from . import points as pts
+from . import objects, points as pts
 from .voxmap import VoxelMap
 
 GROUND_BAND_M = 0.25     # returns this close to the known ground are the ground (the map has it already)
 
 
 class OnboardMap:
-    def __init__(self, stream, base_map, voxel_m: float = 0.2, radius_m: float = 6.0, every_s: float = 0.2):
+    def __init__(self, stream, base_map, voxel_m: float = 0.2, radius_m: float = 6.0, every_s: float = 0.2,
+                 extrude: bool = False, band_m: float = 3.0):
         self.stream, self.base = stream, base_map
         self.vox = VoxelMap(voxel_m)
         self.poses = pts.PoseHistory()
         self.radius_m, self.every_s = radius_m, every_s
+        self.extrude, self.band_m = bool(extrude), float(band_m)   # extrude: a planar sensor only
+        self.keep_history = False      # keep every update's voxels and boxes (the viewer's record)
+        self.history: list = []        # (t vehicle s, p_ned, occupied voxel centres NED, boxes)
         self._t_next = -1e9
         self.counts = {"no_pose": 0, "frames": 0, "scans": 0, "updates": 0}
         self.update_ms: list = []
@@ -43,14 +49,16 @@ class OnboardMap:
         t = float(s.t_pos_vehicle)
         self.poses.add(t, s.p_ned, s.q_wxyz)
         w0 = time.perf_counter()
+        self.vox.recentre(s.p_ned)
         for kind, x in self.stream.poll():
             pose = self.poses.at(x.t_s)
             if pose is None or not pts.valid_pose(*pose):
                 self.counts["no_pose"] += 1
                 continue
             if kind == "depth":
-                self.vox.carve(pose[0], pts.depth_points(x, *pose, stride=8), x.t_s, stop_short_m=self.vox.h)
-                self.vox.insert(self._off_ground(pts.depth_points(x, *pose)), x.t_s)
+                p_hit = pts.depth_points(x, *pose)
+                self.vox.carve(pose[0], p_hit, x.t_s, stop_short_m=self.vox.h)
+                self.vox.insert(self._off_ground(p_hit), x.t_s)
                 self.counts["frames"] += 1
             else:
                 origin, hits, free = pts.planar_rays(x, *pose)
@@ -62,20 +70,22 @@ class OnboardMap:
         if self.counts["updates"] % 50 == 0:
             self.vox.forget(t)
         self._t_next = t + self.every_s
-        c, half = self.vox.columns(t, s.p_ned, self.radius_m, self.ground_z)
-        self.max_boxes = max(self.max_boxes, len(c))
+        keys = self.vox.occupied_keys(t, s.p_ned, self.radius_m, math.inf if self.extrude else self.band_m)
+        boxes = objects.fit(keys, self.vox.h, self.ground_z, extrude=self.extrude,
+                            top_z_ned=float(s.p_ned[2]) - self.band_m)
+        if self.keep_history:
+            self.history.append((t, np.array(s.p_ned, float), (keys + 0.5) * self.vox.h, boxes))
+        self.max_boxes = max(self.max_boxes, len(boxes))
         self.counts["updates"] += 1
         m = self.base
-        if len(c):
-            n = len(c)
-            boxes = geo.PrimArrays(np.full(n, geo.BOX, np.int64), c, np.tile(np.eye(3), (n, 1, 1)), half,
-                                   np.zeros(n), ("a sensed column",) * n)
+        if len(boxes):
             m = dataclasses.replace(m, prims=geo.PrimArrays.concat([m.prims, boxes]))
         self.update_ms.append(1e3 * (time.perf_counter() - w0))
         return m
 
     def summary(self) -> dict:
         u = np.array(self.update_ms) if self.update_ms else np.zeros(1)
-        return {**self.counts, "stream": dict(self.stream.counts), "voxels": len(self.vox.score),
+        return {**self.counts, "stream": dict(self.stream.counts), "voxels": self.vox.count,
+                "outside_window": self.vox.outside,
                 "max_boxes": self.max_boxes, "update_ms_p50": round(float(np.median(u)), 3),
                 "update_ms_p99": round(float(np.percentile(u, 99)), 3)}

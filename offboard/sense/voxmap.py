@@ -1,122 +1,207 @@
-"""The on-board map: a sparse voxel grid of occupancy scores that decay, in NED.
+"""The on-board map: a rolling dense voxel grid of occupancy scores that decay, in NED, compiled.
 
-A voxel's score rises by HIT per scan or frame that puts a return in it (once per scan, however
-many returns), falls by MISS when a planar ray passes through it to a farther return or to its
-free range, and decays toward 0 with DECAY_TAU_S while unseen (a moved obstacle is forgotten; a
-passed one is kept long enough to fly past it). Occupied: score >= THRESHOLD. What the law sees:
-each occupied voxel within a radius of the vehicle as a sphere through the voxel's corners
-(radius h sqrt(3) / 2: the voxel inside it), through the law's existing sphere primitive.
-Unknown space is not free: see docs/SENSING.md for how the flight treats it.
+A voxel's score rises by HIT per scan or frame that puts a return in it (once per call, however
+many returns), falls by MISS when a ray passes through it to a farther return or to its free
+range (once per call), and decays toward 0 with DECAY_TAU_S while unseen (a moved obstacle is
+forgotten; a passed one is kept long enough to fly past it). Occupied: score >= THRESHOLD.
+Voxels a ray passed through are remembered as seen free (t_free).
+
+Voxel (i, j, k) spans [i h, (i + 1) h) x ... in NED: keys are global, the grid is a window of
+`size_m` about the vehicle that rolls when it moves (`recentre`): what leaves the window is
+forgotten, what falls outside it is dropped and counted (`outside`). A dense grid, not a hash:
+a depth frame's 4,800 carving rays and 19,200 returns cost ~1-3 ms in the compiled loops, where
+the dict this replaced took ~45 ms a frame (over the 10 ms control period).
+Unseen space is not free: see docs/SENSING.md for how the flight treats it.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
+from numba import njit
 
 HIT, MISS, THRESHOLD, MAX_SCORE = 1.0, 0.5, 1.0, 4.0
 DECAY_TAU_S = 30.0
+_OPT = dict(cache=True, nogil=True)
+
+
+@njit(**_OPT)
+def _value(score, t_seen, idx, t):
+    s = score[idx]
+    return s * math.exp(-(t - t_seen[idx]) / DECAY_TAU_S) if s > 0.0 else 0.0
+
+
+@njit(**_OPT)
+def _insert(score, t_seen, stamp, call, o, shape, h, pts, t):
+    outside = 0
+    for n in range(pts.shape[0]):
+        i = int(math.floor(pts[n, 0] / h)) - o[0]
+        j = int(math.floor(pts[n, 1] / h)) - o[1]
+        k = int(math.floor(pts[n, 2] / h)) - o[2]
+        if i < 0 or j < 0 or k < 0 or i >= shape[0] or j >= shape[1] or k >= shape[2]:
+            outside += 1
+            continue
+        idx = (i * shape[1] + j) * shape[2] + k
+        if stamp[idx] == call:
+            continue
+        stamp[idx] = call
+        score[idx] = min(MAX_SCORE, _value(score, t_seen, idx, t) + HIT)
+        t_seen[idx] = t
+    return outside
+
+
+@njit(**_OPT)
+def _carve(score, t_seen, t_free, stamp, call, o, shape, h, origin, ends, t, stop_short):
+    step = 0.5 * h
+    for n in range(ends.shape[0]):
+        d0, d1, d2 = ends[n, 0] - origin[0], ends[n, 1] - origin[1], ends[n, 2] - origin[2]
+        L = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        if not (L > 0.0) or not math.isfinite(L):
+            continue
+        reach = L - stop_short
+        m = int(reach / step) + 1
+        for q in range(m):
+            s = q * step
+            if s >= reach:
+                break
+            f = s / L
+            i = int(math.floor((origin[0] + f * d0) / h)) - o[0]
+            j = int(math.floor((origin[1] + f * d1) / h)) - o[1]
+            k = int(math.floor((origin[2] + f * d2) / h)) - o[2]
+            if i < 0 or j < 0 or k < 0 or i >= shape[0] or j >= shape[1] or k >= shape[2]:
+                continue
+            idx = (i * shape[1] + j) * shape[2] + k
+            if stamp[idx] == call:
+                continue
+            stamp[idx] = call
+            t_free[idx] = t
+            if score[idx] > 0.0:
+                v = _value(score, t_seen, idx, t) - MISS
+                if v <= 0.0:
+                    score[idx] = 0.0
+                else:
+                    score[idx] = v
+                    t_seen[idx] = t
+
+
+@njit(**_OPT)
+def _occupied(score, t_seen, o, shape, lo, hi, t, out):
+    n = 0
+    for i in range(max(0, lo[0]), min(shape[0], hi[0])):
+        for j in range(max(0, lo[1]), min(shape[1], hi[1])):
+            base = (i * shape[1] + j) * shape[2]
+            for k in range(max(0, lo[2]), min(shape[2], hi[2])):
+                if score[base + k] > 0.0 and _value(score, t_seen, base + k, t) >= THRESHOLD:
+                    if n < out.shape[0]:
+                        out[n, 0], out[n, 1], out[n, 2] = i + o[0], j + o[1], k + o[2]
+                    n += 1
+    return n
 
 
 class VoxelMap:
-    def __init__(self, voxel_m: float = 0.2):
+    def __init__(self, voxel_m: float = 0.2, size_m: tuple = (32.0, 32.0, 20.0)):
         self.h = float(voxel_m)
-        self.score: dict = {}
-        self.t_seen: dict = {}
-        self.free: dict = {}           # voxel -> last time a ray passed through it (seen free)
+        self.shape = np.array([max(4, int(round(s / self.h))) for s in size_m], np.int64)
+        n = int(np.prod(self.shape))
+        self.score = np.zeros(n, np.float64)
+        self.t_seen = np.zeros(n, np.float64)
+        self.t_free = np.full(n, -np.inf)
+        self.stamp = np.zeros(n, np.int64)
+        self.o = None                  # key of the window's first voxel (set by the first recentre)
+        self.call = 0
         self.inserted = 0
+        self.outside = 0               # returns that fell outside the window (dropped)
 
-    def _keys(self, pts: np.ndarray) -> np.ndarray:
-        return np.unique(np.floor(np.asarray(pts, float) / self.h).astype(np.int64), axis=0)
+    def recentre(self, p_ned) -> bool:
+        """Roll the window so that p is within a quarter of its size of the centre; True if moved."""
+        p = np.floor(np.asarray(p_ned, float) / self.h).astype(np.int64)
+        want = p - self.shape // 2
+        if self.o is not None and np.all(np.abs(want - self.o) <= self.shape // 4):
+            return False
+        if self.o is not None:
+            shift = want - self.o
+            new = [np.zeros_like(self.score), np.zeros_like(self.t_seen), np.full_like(self.t_free, -np.inf)]
+            src = tuple(slice(max(0, int(s)), int(n) + min(0, int(s))) for s, n in zip(shift, self.shape))
+            dst = tuple(slice(max(0, -int(s)), int(n) - max(0, int(s))) for s, n in zip(shift, self.shape))
+            for old, nw in zip((self.score, self.t_seen, self.t_free), new):
+                nw.reshape(tuple(self.shape))[dst] = old.reshape(tuple(self.shape))[src]
+            self.score, self.t_seen, self.t_free = new
+        self.o = want
+        return True
 
-    def _value(self, key, t: float) -> float:
-        s = self.score.get(key, 0.0)
-        return s * math.exp(-(t - self.t_seen[key]) / DECAY_TAU_S) if s else 0.0
+    def _next_call(self) -> int:
+        self.call += 1
+        return self.call
 
     def insert(self, pts_ned: np.ndarray, t: float) -> None:
         pts = np.asarray(pts_ned, float).reshape(-1, 3)
-        pts = pts[np.all(np.isfinite(pts), axis=1)]
-        for k in map(tuple, self._keys(pts)) if len(pts) else ():
-            self.score[k] = min(MAX_SCORE, self._value(k, t) + HIT) if k in self.score else HIT
-            self.t_seen[k] = t
+        pts = np.ascontiguousarray(pts[np.all(np.isfinite(pts), axis=1)])
+        if self.o is None:
+            if not len(pts):
+                return
+            self.recentre(pts.mean(axis=0))
+        self.outside += _insert(self.score, self.t_seen, self.stamp, self._next_call(), self.o, self.shape,
+                                self.h, pts, float(t))
         self.inserted += len(pts)
 
     def carve(self, origin_ned: np.ndarray, ends_ned: np.ndarray, t: float, stop_short_m: float) -> None:
         """Lower the voxels along origin -> each end, stopping stop_short_m before the end."""
         o = np.asarray(origin_ned, float)
-        ends = np.asarray(ends_ned, float).reshape(-1, 3)
-        if not len(ends):
+        ends = np.ascontiguousarray(np.asarray(ends_ned, float).reshape(-1, 3))
+        if not len(ends) or not np.all(np.isfinite(o)):
             return
-        seg = ends - o
-        L = np.linalg.norm(seg, axis=1)
-        n = int(math.ceil(L.max() / (0.5 * self.h))) + 1
-        s = np.linspace(0.0, 1.0, n)[None, :, None]
-        pts = o + s * seg[:, None, :]
-        keep = (s[..., 0] * L[:, None]) < (L[:, None] - stop_short_m)
-        for k in map(tuple, self._keys(pts[keep])):
-            self.free[k] = t
-            if k in self.score:
-                v = self._value(k, t) - MISS
-                if v <= 0.0:
-                    del self.score[k], self.t_seen[k]
-                else:
-                    self.score[k], self.t_seen[k] = v, t
+        if self.o is None:
+            self.recentre(o)
+        _carve(self.score, self.t_seen, self.t_free, self.stamp, self._next_call(), self.o, self.shape, self.h,
+               o, ends, float(t), float(stop_short_m))
+
+    def occupied_keys(self, t: float, center_ned=None, radius_m: float = math.inf,
+                      band_m: float = math.inf) -> np.ndarray:
+        """(M, 3) int keys of the occupied voxels within radius_m horizontally of the centre and
+        band_m of its height (the whole window without a centre)."""
+        if self.o is None:
+            return np.zeros((0, 3), np.int64)
+        lo, hi = np.zeros(3, np.int64), self.shape.copy()
+        if center_ned is not None:
+            c = np.asarray(center_ned, float) / self.h
+            r = np.array([radius_m, radius_m, band_m]) / self.h
+            r = np.where(np.isfinite(r), r, 1e9)
+            lo = np.maximum(0, np.floor(c - r).astype(np.int64) - self.o)
+            hi = np.minimum(self.shape, np.floor(c + r).astype(np.int64) + 1 - self.o)
+        out = np.zeros((4096, 3), np.int64)
+        n = _occupied(self.score, self.t_seen, self.o, self.shape, lo, hi, float(t), out)
+        if n > len(out):
+            out = np.zeros((n, 3), np.int64)
+            n = _occupied(self.score, self.t_seen, self.o, self.shape, lo, hi, float(t), out)
+        K = out[:n]
+        if center_ned is not None and math.isfinite(radius_m):
+            cc = (K[:, :2] + 0.5) * self.h
+            K = K[np.linalg.norm(cc - np.asarray(center_ned, float)[:2], axis=1) <= radius_m]
+        return K
 
     def occupied(self, t: float, center_ned=None, radius_m: float = math.inf) -> np.ndarray:
-        """(M, 3) centres of the occupied voxels (within radius of the centre)."""
-        keys = [k for k in self.score if self._value(k, t) >= THRESHOLD]
-        if not keys:
-            return np.zeros((0, 3))
-        c = (np.array(keys, float) + 0.5) * self.h
-        if center_ned is not None and math.isfinite(radius_m):
-            c = c[np.linalg.norm(c - np.asarray(center_ned, float), axis=1) <= radius_m]
-        return c
+        """(M, 3) centres of the occupied voxels (within radius of the centre, horizontally)."""
+        return (self.occupied_keys(t, center_ned, radius_m) + 0.5) * self.h
 
-    def columns(self, t: float, center_ned=None, radius_m: float = math.inf,
-                ground_z_ned: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """The occupied voxels within radius as axis-aligned boxes, one per (north, east) column:
-        (centres (K, 3), half extents (K, 3)), from the highest to the lowest voxel seen. With a
-        ground, a column reaches down to it unless the voxel just below its lowest was seen free
-        (a ray passed through it): unseen space is not free, and a box's underside in the air
-        would push the vehicle down where nothing is known to be."""
-        keys = [k for k in self.score if self._value(k, t) >= THRESHOLD]
-        if not keys:
-            return np.zeros((0, 3)), np.zeros((0, 3))
-        K = np.array(keys, np.int64)
-        if center_ned is not None and math.isfinite(radius_m):
-            c = (K[:, :2] + 0.5) * self.h
-            K = K[np.linalg.norm(c - np.asarray(center_ned, float)[:2], axis=1) <= radius_m]
-        if not len(K):
-            return np.zeros((0, 3)), np.zeros((0, 3))
-        cols, inv = np.unique(K[:, :2], axis=0, return_inverse=True)
-        inv = inv.reshape(-1)
-        top = np.full(len(cols), np.iinfo(np.int64).max)
-        bot = np.full(len(cols), np.iinfo(np.int64).min)
-        np.minimum.at(top, inv, K[:, 2])            # NED: the top is the smallest k
-        np.maximum.at(bot, inv, K[:, 2])
-        z_top = top * self.h
-        z_bot = (bot + 1) * self.h
-        if ground_z_ned is not None:                # down to the ground unless seen free just below
-            below_free = np.array([self._seen_free((int(i), int(j), int(b) + 1), t) for (i, j), b in zip(cols, bot)],
-                                  bool)
-            z_bot = np.where(below_free, z_bot, np.maximum(z_bot, ground_z_ned))
-        centers = np.column_stack([(cols + 0.5) * self.h, 0.5 * (z_top + z_bot)])
-        half = np.column_stack([np.full((len(cols), 2), 0.5 * self.h), 0.5 * (z_bot - z_top)])
-        return centers, half
-
-    def _seen_free(self, key, t: float) -> bool:
-        t_free = self.free.get(key)
-        return t_free is not None and t - t_free < DECAY_TAU_S and key not in self.score
+    def seen_free(self, key, t: float) -> bool:
+        """A ray passed through the voxel within DECAY_TAU_S and nothing is in it now."""
+        if self.o is None:
+            return False
+        i, j, k = (int(x) - int(y) for x, y in zip(key, self.o))
+        if not (0 <= i < self.shape[0] and 0 <= j < self.shape[1] and 0 <= k < self.shape[2]):
+            return False
+        idx = (i * self.shape[1] + j) * self.shape[2] + k
+        return t - self.t_free[idx] < DECAY_TAU_S and _value(self.score, self.t_seen, idx, t) < THRESHOLD
 
     def forget(self, t: float) -> int:
-        """Drop the voxels whose score decayed below 5 % of the threshold; returns how many."""
-        old = [k for k in self.score if self._value(k, t) < 0.05 * THRESHOLD]
-        for k in old:
-            del self.score[k], self.t_seen[k]
-        for k in [k for k, tf in self.free.items() if t - tf >= DECAY_TAU_S]:
-            del self.free[k]
-        return len(old)
+        """Zero the voxels whose score decayed below 5 % of the threshold; returns how many."""
+        live = self.score > 0.0
+        v = self.score[live] * np.exp(-(t - self.t_seen[live]) / DECAY_TAU_S)
+        gone = np.flatnonzero(live)[v < 0.05 * THRESHOLD]
+        self.score[gone] = 0.0
+        return int(len(gone))
 
     @property
-    def sphere_radius_m(self) -> float:
-        return self.h * math.sqrt(3.0) / 2.0
+    def count(self) -> int:
+        """Voxels holding a score."""
+        return int(np.count_nonzero(self.score))

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from mavlink_px4 import adapter, mavlink, obstacle_distance as od
-from offboard.sense import points, wire
+from offboard.sense import objects, points, wire
 from offboard.sense.stream import SensorStream
 from offboard.sense.voxmap import VoxelMap
 from offboard.summary import FlightSummary
@@ -66,11 +66,49 @@ def test_returns_become_voxels_and_a_column_of_them_one_box():
     vm.insert(np.column_stack([np.full(30, 2.05), np.full(30, 0.05), z]), t=0.0)
     c = vm.occupied(0.0)
     assert len(c) == 10 and np.allclose(c[:, :2], [2.1, 0.1])
-    centers, half = vm.columns(0.0)
-    assert len(centers) == 1 and half[0] == pytest.approx([0.1, 0.1, 1.0])
-    gc, gh = vm.columns(0.0, ground_z_ned=0.0)                     # down to the ground
-    assert gc[0][2] - gh[0][2] == pytest.approx(-3.0) and gc[0][2] + gh[0][2] == pytest.approx(0.0)
+    b = objects.fit(vm.occupied_keys(0.0), vm.h)
+    assert len(b) == 1 and b.half[0] == pytest.approx([0.1, 0.1, 1.0])
+    assert b.center[0] == pytest.approx([2.1, 0.1, -2.0])
+    g = objects.fit(vm.occupied_keys(0.0), vm.h, ground_z_ned=0.0)       # lowest voxel 1 m up: to the ground
+    assert g.center[0][2] - g.half[0][2] == pytest.approx(-3.0) and g.center[0][2] + g.half[0][2] == pytest.approx(0.0)
+    high = objects.fit(vm.occupied_keys(0.0), vm.h, ground_z_ned=2.5)    # 1.5 m up: its underside stays
+    assert high.center[0][2] + high.half[0][2] == pytest.approx(-1.0)
     assert len(vm.occupied(200.0)) == 0                              # decayed after ~7 time constants
+
+
+def test_a_trunk_under_its_canopy_and_an_l_shaped_wall_are_four_boxes():
+    h, K = 0.2, []
+    for i in range(-3, 4):
+        for j in range(-3, 4):
+            if (i * h) ** 2 + (j * h) ** 2 <= 0.09:
+                K += [(i, j, k) for k in range(-25, -2)]          # a trunk 0.3 m in radius, 0.4-5 m up
+    for i in range(-10, 11):
+        for j in range(-10, 11):
+            if (i * h) ** 2 + (j * h) ** 2 <= 4.0:
+                K += [(i, j, k) for k in range(-40, -32)]         # a canopy 2 m in radius on it
+    K += [(i, 30, k) for i in range(20, 40) for k in range(-15, 0)]   # an L of two walls, one voxel thick
+    K += [(20, j, k) for j in range(30, 50) for k in range(-15, 0)]
+    b = objects.fit(np.array(K), h, ground_z_ned=0.0)
+    assert len(b) == 4
+    pts = (np.array(K) + 0.5) * h                                 # every voxel centre inside a box
+    inside = np.zeros(len(pts), bool)
+    for c, A, hh in zip(b.center, b.axes, b.half):
+        x = (pts - c) @ A
+        inside |= np.all(np.abs(x) <= hh + 1e-9, axis=1)
+    assert inside.all()
+    vol = float(np.prod(2 * b.half, axis=1).sum())                # and not much more than them
+    assert vol < 2.5 * len(K) * h ** 3
+
+
+def test_the_window_rolls_with_the_vehicle_and_keeps_what_is_in_both():
+    vm = VoxelMap(0.2, size_m=(8.0, 8.0, 4.0))
+    vm.recentre(np.zeros(3))
+    vm.insert(np.array([[1.05, 0.05, -1.0], [-3.5, 0.05, -1.0]]), 0.0)
+    assert len(vm.occupied(0.0)) == 2
+    assert vm.recentre(np.array([2.5, 0.0, 0.0]))                 # moved: the far one left the window
+    assert np.allclose(vm.occupied(0.0), [[1.1, 0.1, -0.9]])
+    vm.insert(np.array([[40.0, 0.0, 0.0]]), 0.0)
+    assert vm.outside == 1
 
 
 def test_a_planar_ray_through_a_voxel_clears_it():

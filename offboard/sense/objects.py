@@ -1,0 +1,161 @@
+"""The on-board map's occupied voxels as a few obstacles the law can fly round (docs/SENSING.md).
+
+One obstacle per object, not one per voxel or column: the law sums a steering term per obstacle,
+so a trunk seen as twelve voxels must be one box, or it would steer twelve times as hard (the
+first versions flew one box per column: 146-288 rate-saturated ticks in the Quickstart forest).
+
+    occupied voxels near the vehicle
+      -> horizontal slabs SLAB_VOX voxels thick (vertical band about the vehicle)
+      -> 8-connected components of each slab's (north, east) cells
+      -> one oriented rectangle per component (principal axes of its cells; split in two along
+         its long axis while it fills less than MIN_FILL of its rectangle: an L-shaped wall
+         becomes two boxes, not one that fills the corner)
+      -> stacked: a rectangle is merged with the one in the slab above when their footprints
+         agree within a voxel (a trunk is one tall box; the canopy on it is its own)
+      -> a box (PrimArrays BOX, NED, axes: the rectangle's two and down) covering its voxels,
+         taken down to the ground when its lowest voxel is within GROUND_JOIN_M of it.
+A planar sensor sees one height: `extrude=True` makes every component a column from the ground
+to the band's top (the usual 2.5-D reading of a horizontal scan). Pure numpy + scipy.ndimage.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import ndimage
+
+from .. import geometry as geo
+
+SLAB_VOX = 3            # voxels per slab (0.6 m at 0.2 m)
+MIN_FILL = 0.45         # a component filling less of its rectangle is split along its long axis
+MAX_SPLIT_DEPTH = 3
+GROUND_JOIN_M = 1.0     # a box whose lowest voxel is this close to the ground reaches it
+EIGHT = np.ones((3, 3), bool)
+
+
+def _rectangles(cells: np.ndarray, h: float, depth: int = 0) -> list:
+    """(centre_ne (2,), axis u (2,), half (2,), cells) per rectangle covering the cells (M, 2) int."""
+    xy = (cells + 0.5) * h
+    c0 = xy.mean(axis=0)
+    if len(cells) >= 3:
+        w, v = np.linalg.eigh(np.cov((xy - c0).T) + 1e-12 * np.eye(2))
+        u = v[:, 1]
+    else:
+        u = np.array([1.0, 0.0])
+    if u[0] < 0 or (u[0] == 0 and u[1] < 0):     # a fixed sign: the same cells give the same box
+        u = -u
+    wv = np.array([-u[1], u[0]])
+    pu, pw = (xy - c0) @ u, (xy - c0) @ wv
+    pad_u = 0.5 * h * (abs(u[0]) + abs(u[1]))     # a cell's square projected on each axis
+    pad_w = 0.5 * h * (abs(wv[0]) + abs(wv[1]))
+    lo_u, hi_u, lo_w, hi_w = pu.min() - pad_u, pu.max() + pad_u, pw.min() - pad_w, pw.max() + pad_w
+    area = (hi_u - lo_u) * (hi_w - lo_w)
+    if depth < MAX_SPLIT_DEPTH and len(cells) > 6 and len(cells) * h * h < MIN_FILL * area:
+        cut = np.median(pu)
+        a, b = cells[pu <= cut], cells[pu > cut]
+        if len(a) and len(b):
+            return _rectangles(a, h, depth + 1) + _rectangles(b, h, depth + 1)
+    centre = c0 + u * 0.5 * (lo_u + hi_u) + wv * 0.5 * (lo_w + hi_w)
+    return [(centre, u, np.array([0.5 * (hi_u - lo_u), 0.5 * (hi_w - lo_w)]), cells)]
+
+
+def _same_footprint(a, b, h: float) -> bool:
+    (an, ae), (bn, be) = a[0], b[0]
+    if (an - bn) ** 2 + (ae - be) ** 2 > h * h or abs(a[2][0] - b[2][0]) > h or abs(a[2][1] - b[2][1]) > h:
+        return False
+    return abs(a[1][0] * b[1][0] + a[1][1] * b[1][1]) >= 0.9
+
+
+def _slab_rectangles(occ2: np.ndarray, ij0: np.ndarray, h: float) -> list:
+    """Rectangles of one slab's occupied (north, east) cells (occ2, offset by ij0): a component's
+    axis-aligned box when it fills at least MIN_FILL of it (trunks, walls along an axis), else the
+    principal-axes fit with splits (a diagonal or L-shaped wall)."""
+    lab, n = ndimage.label(occ2, structure=EIGHT)
+    if n == 0:
+        return []
+    counts = np.bincount(lab.ravel(), minlength=n + 1)
+    out = []
+    for c, sl in enumerate(ndimage.find_objects(lab), start=1):
+        (i0, i1), (j0, j1) = (sl[0].start, sl[0].stop), (sl[1].start, sl[1].stop)
+        if counts[c] >= MIN_FILL * (i1 - i0) * (j1 - j0) or counts[c] <= 6:
+            n0, e0 = (i0 + int(ij0[0])) * h, (j0 + int(ij0[1])) * h
+            n1, e1 = (i1 + int(ij0[0])) * h, (j1 + int(ij0[1])) * h
+            out.append(((0.5 * (n0 + n1), 0.5 * (e0 + e1)), (1.0, 0.0), (0.5 * (n1 - n0), 0.5 * (e1 - e0)), None, (c, sl)))
+        else:
+            cells = np.argwhere(lab[sl] == c) + np.array([i0, j0]) + ij0
+            out += [r[:3] + (None, (c, sl)) for r in _rectangles(cells, h)]
+    return out, lab
+
+
+def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: bool = False,
+        top_z_ned: float | None = None) -> geo.PrimArrays:
+    """Boxes for the occupied voxel keys (N, 3) int (voxel (i, j, k) spans [i h, (i + 1) h) in
+    NED). `top_z_ned`: the band's top (extruded columns end there)."""
+    keys = np.asarray(keys, np.int64).reshape(-1, 3)
+    if not len(keys):
+        return geo.PrimArrays.empty()
+    k0 = keys.min(axis=0)
+    rel = keys - k0
+    occ3 = np.zeros(tuple(rel.max(axis=0) + 1), bool)
+    occ3[rel[:, 0], rel[:, 1], rel[:, 2]] = True
+    nk = occ3.shape[2]
+    step = nk if extrude else SLAB_VOX
+    stacks: list = []            # [rect, k_top, k_bot, extra cells or None, open]
+    open_prev: list = []
+    for s0 in range(0, nk, step):     # NED: the first slab is the highest
+        sub = occ3[:, :, s0:s0 + step]
+        got = _slab_rectangles(sub.any(axis=2), k0[:2], h)
+        cur = []
+        if got:
+            rects, lab = got
+            # each component's highest and lowest occupied voxel in this slab
+            present = [set(np.unique(lab[sub[:, :, q]]).tolist()) for q in range(sub.shape[2])]
+            for rect in rects:
+                c = rect[4][0]
+                ks = [q for q in range(sub.shape[2]) if c in present[q]]
+                kt, kb = int(k0[2] + s0 + min(ks)), int(k0[2] + s0 + max(ks))
+                st = next((x for x in open_prev if x[4] and _same_footprint(x[0], rect, h)), None)
+                if st is not None:
+                    st[4] = False                      # one rectangle per stack per slab
+                    st[1], st[2] = min(st[1], kt), max(st[2], kb)
+                    st[0] = _union(st[0], rect)
+                    cur.append(st)
+                else:
+                    st = [rect, kt, kb, None, False]
+                    stacks.append(st)
+                    cur.append(st)
+        for st in cur:
+            st[4] = True
+        open_prev = cur
+    n = len(stacks)
+    center, axes, half = np.zeros((n, 3)), np.zeros((n, 3, 3)), np.zeros((n, 3))
+    for i, (rect, k_top, k_bot, _, _) in enumerate(stacks):
+        z_top, z_bot = k_top * h, (k_bot + 1) * h
+        if extrude and top_z_ned is not None:
+            z_top = min(z_top, float(top_z_ned))
+        if ground_z_ned is not None and (extrude or ground_z_ned - z_bot <= GROUND_JOIN_M):
+            z_bot = max(z_bot, float(ground_z_ned))
+        u = rect[1]
+        axes[i] = np.array([[u[0], -u[1], 0.0], [u[1], u[0], 0.0], [0.0, 0.0, 1.0]])
+        center[i] = [rect[0][0], rect[0][1], 0.5 * (z_top + z_bot)]
+        half[i] = [rect[2][0], rect[2][1], 0.5 * (z_bot - z_top)]
+    return geo.PrimArrays(np.full(n, geo.BOX, np.int64), center, axes, half, np.zeros(n),
+                          ("a sensed object",) * n)
+
+
+def _union(a, b):
+    """The rectangle with a's axes covering a and b (footprints that agree within a voxel)."""
+    ux, uy = float(a[1][0]), float(a[1][1])
+    lo_u = lo_w = math.inf
+    hi_u = hi_w = -math.inf
+    for r in (a, b):
+        rx, ry = float(r[1][0]), float(r[1][1])
+        cn, ce, hu, hw = float(r[0][0]), float(r[0][1]), float(r[2][0]), float(r[2][1])
+        for su in (-1.0, 1.0):
+            for sw in (-1.0, 1.0):
+                x = cn + su * hu * rx - sw * hw * ry
+                y = ce + su * hu * ry + sw * hw * rx
+                pu, pw = x * ux + y * uy, -x * uy + y * ux
+                lo_u, hi_u, lo_w, hi_w = min(lo_u, pu), max(hi_u, pu), min(lo_w, pw), max(hi_w, pw)
+    cu, cw = 0.5 * (lo_u + hi_u), 0.5 * (lo_w + hi_w)
+    return ((cu * ux - cw * uy, cu * uy + cw * ux), (ux, uy), (0.5 * (hi_u - lo_u), 0.5 * (hi_w - lo_w)), None, a[4])
