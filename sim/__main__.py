@@ -46,6 +46,8 @@ def build_parser() -> argparse.ArgumentParser:
     se.add_argument("--sensor-dropout", type=float, default=None, metavar="P", help="probability of no return per ray")
     se.add_argument("--sensor-latency-ms", type=float, default=None, metavar="MS", help="capture to send")
     se.add_argument("--sensor-fov", type=float, default=None, metavar="DEG", help="horizontal field of view")
+    se.add_argument("--sensor-rate", type=float, default=None, metavar="HZ",
+                    help="frames or scans a second (default: the sensor's, 15 Hz depth, 10 Hz range)")
     se.add_argument("--sensor-seed", type=int, default=0, help="seed of the sensors' noise and dropouts")
     r = ap.add_argument_group("robustness (docs/ROBUSTNESS.md)")
     r.add_argument("--fault-in", default="", metavar="SPEC",
@@ -130,7 +132,7 @@ def main(argv=None) -> int:
                         sense=args.sense, sensor_port=args.sensor_port, sensor_noise=args.sensor_noise,
                         sensor_dropout=args.sensor_dropout,
                         sensor_latency_s=None if args.sensor_latency_ms is None else args.sensor_latency_ms / 1000.0,
-                        sensor_fov_deg=args.sensor_fov, sensor_seed=args.sensor_seed)
+                        sensor_fov_deg=args.sensor_fov, sensor_rate_hz=args.sensor_rate, sensor_seed=args.sensor_seed)
         sim = Simulator(cfg)
     except ConfigError as exc:
         print(f"offboard-sim: error: {exc}", file=sys.stderr)

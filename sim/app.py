@@ -83,6 +83,7 @@ class SimConfig:
     sensor_dropout: float | None = None
     sensor_latency_s: float | None = None
     sensor_fov_deg: float | None = None
+    sensor_rate_hz: float | None = None
     sensor_seed: int = 0
 
 
@@ -205,7 +206,7 @@ class Simulator:
                 raise ConfigError("--sensor-port", None, "--sense needs the port to send the sensors' streams to")
             try:
                 ms = sensing.models(cfg.sense, cfg.sensor_noise, cfg.sensor_dropout, cfg.sensor_latency_s,
-                                    cfg.sensor_fov_deg)
+                                    cfg.sensor_fov_deg, cfg.sensor_rate_hz)
             except ValueError as exc:
                 raise ConfigError("--sense", cfg.sense, str(exc)) from None
             from offboard.config.maps import empty_map

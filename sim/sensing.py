@@ -22,9 +22,14 @@ SENSOR_COMPID = mavlink.MAV_COMP_ID_PERIPHERAL
 
 
 def models(sense: str, noise: float | None = None, dropout: float | None = None, latency_s: float | None = None,
-           fov_deg: float | None = None) -> list:
+           fov_deg: float | None = None, rate_hz: float | None = None) -> list:
     if sense not in SENSE:
         raise ValueError(f"--sense {sense!r}: expected one of {', '.join(SENSE)}")
+    for name, v, lo, hi in (("--sensor-noise", noise, 0.0, 0.5), ("--sensor-dropout", dropout, 0.0, 1.0),
+                            ("--sensor-latency-ms", None if latency_s is None else 1e3 * latency_s, 0.0, 2000.0),
+                            ("--sensor-fov", fov_deg, 5.0, 360.0), ("--sensor-rate", rate_hz, 0.5, 200.0)):
+        if v is not None and not (math.isfinite(v) and lo <= v <= hi):
+            raise ValueError(f"{name} {v:g}: expected a number within {lo:g}..{hi:g}")
     out = []
     if sense in ("range", "both"):
         m = PlanarRange()
@@ -38,7 +43,8 @@ def models(sense: str, noise: float | None = None, dropout: float | None = None,
             v = math.degrees(2 * math.atan(math.tan(math.radians(fov_deg) / 2) * m.height / m.width))
             m = replace(m, hfov_deg=float(fov_deg), vfov_deg=v)
         out.append(m)
-    kw = {k: v for k, v in (("noise_frac", noise), ("dropout", dropout), ("latency_s", latency_s)) if v is not None}
+    kw = {k: v for k, v in (("noise_frac", noise), ("dropout", dropout), ("latency_s", latency_s),
+                            ("rate_hz", rate_hz)) if v is not None}
     return [replace(m, **kw) for m in out]
 
 
@@ -46,6 +52,8 @@ class SensorRig:
     def __init__(self, sensor_models: list, obstacle_map, host: str, port: int, seed: int = 0):
         scene = raycast.Scene(obstacle_map)
         self.sensors = [Sensor(m, scene, seed + i) for i, m in enumerate(sensor_models)]
+        for s in self.sensors:            # compile the casts now, not at the first frame (lockstep waits)
+            s.ranges(np.zeros(3), np.eye(3))
         self.next_t = [0.0] * len(self.sensors)
         self.dest = (host, int(port))
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)

@@ -34,7 +34,7 @@ from ..mission.certificate import Certificate
 from ..outcome import Outcome
 from ..scenes import GENERATORS
 from ..summary import FlightSummary
-from .spec import GAIN_KEYS, flight_key
+from .spec import GAIN_KEYS, SENSING_AXES, flight_key
 
 # differ between runs of the same flight (mavlink's sim_time_s is the simulator's clock at exit,
 # after fly's hand-over to Hold, which waits on wall-clock timeouts)
@@ -73,7 +73,23 @@ def parameter_columns(f: dict) -> dict:
         mt = f["method"]
         row.update({"method": mt["name"], "method_route": str(mt["route"]).lower(), "method_rate_hz": mt["rate_hz"],
                     "baseline_gains": json.dumps(mt["baseline_gains"], sort_keys=True)})
+    if f.get("sensing"):
+        se = f["sensing"]
+        row.update({"sense": se["sense"], "sense_prior_map": str(se["prior_map"]).lower(),
+                    "sensor_seed": int(se["seed"]),
+                    **{f"sensor_{k}": (float(se[k]) if se[k] is not None else None) for k in SENSING_AXES}})
     return row
+
+
+def sensor_flags(se: dict | None, port: int) -> tuple[list, list]:
+    """(simulator flags, fly flags) for a flight's sensing (none for `map`)."""
+    if not se or se["sense"] == "map":
+        return [], []
+    sim = ["--sense", se["sense"], "--sensor-port", str(port), "--sensor-seed", str(int(se["seed"]))]
+    for k, (flag, _, _) in SENSING_AXES.items():
+        if se[k] is not None:
+            sim += [flag, f"{se[k]:.12g}"]
+    return sim, ["--sense", se["sense"], "--sensor-listen", str(port)]
 
 
 def scene_map(scene: dict, path_for_generated: str | None = None):
@@ -203,16 +219,20 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
         port = _free_udp_port()
         truth = tmp / "truth.csv"
         start, goal = f["scene"]["start"], f["scene"]["goal"]
+        se = f.get("sensing")
+        sim_sense, fly_sense = sensor_flags(se, _free_udp_port())
         sim = SimProcess(api_port=port, map_path=map_path, vehicle=f["vehicle_file"], start_map=start,
                          lockstep=True, airborne=bool(o["airborne"]), truth_log=str(truth),
-                         extra_args=sim_flags(f))
+                         extra_args=sim_flags(f) + sim_sense)
+        # sensing only: no map (the world file gives fly its frame only; the sensors are the simulator's)
+        known = ["--world", map_path] if fly_sense and not se["prior_map"] else ["--map", map_path]
         try:
             sim.start(timeout_s=60.0)
         except SimError as exc:
             return {"outcome": Outcome.SIM_FAILED.value, "reason": str(exc), "reached": False, "collisions": None}
         summary_path, log_path = tmp / "summary.json", tmp / "log.csv"
         cmd = [sys.executable, "-m", "offboard", "fly", "--connect", f"udpin://127.0.0.1:{port}", "--lockstep",
-               "--map", map_path, "--vehicle", f["vehicle_file"], "--gains", str(gains_path),
+               *known, *fly_sense, "--vehicle", f["vehicle_file"], "--gains", str(gains_path),
                "--start", *(f"{x:g}" for x in start), "--goal", *(f"{x:g}" for x in goal),
                "--t-max", f"{o['t_max_s']:g}", "--rate", f"{o['rate_hz']:g}", "--pos-tol", f"{o['pos_tol_m']:g}",
                "--vel-tol", f"{o['vel_tol_mps']:g}", "--summary", str(summary_path), "--log", str(log_path),
@@ -247,7 +267,14 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
             for p in (log_path, summary_path, truth):
                 if p.exists():
                     shutil.copy(p, Path(keep_log_dir) / p.name)
-        return {"outcome": outcome, "reason": fly.get("reason", ""), "reached": bool(fly.reached) and not coll,
+        sensed = {}
+        if fly.sensing:                                   # what the on-board map did (docs/SENSING.md)
+            sg, st = fly.sensing, fly.sensing.get("stream", {})
+            sensed = {"sense_replans": int(sg.get("replans", 0)), "sense_max_boxes": int(sg.get("max_boxes", 0)),
+                      "sense_update_ms_p50": sg.get("update_ms_p50"), "sense_update_ms_p99": sg.get("update_ms_p99"),
+                      "sense_dropped": int(st.get("bad", 0) + st.get("wrong_frame", 0) + st.get("out_of_order", 0)
+                                           + sg.get("no_pose", 0) + sg.get("rejected_points", 0))}
+        return {**sensed, "outcome": outcome, "reason": fly.get("reason", ""), "reached": bool(fly.reached) and not coll,
                 "time_to_goal_s": fly.time_to_goal, "min_clearance_m": truth_min, "collisions": coll,
                 "final_error_m": fly.final_error_m, "sim_time_s": simsum.get("sim_time_s"),
                 "setpoints_rejected": simsum.get("setpoints_rejected"), **cert_summary}

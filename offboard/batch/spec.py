@@ -25,7 +25,7 @@ from ..scenes import DEBRIS_GOAL, DEBRIS_START, FOREST_GOAL, FOREST_START, GENER
 
 RUNNERS = ("inprocess", "mavlink")
 TOP_KEYS = {"version", "name", "runner", "scenes", "vehicles", "gains", "disturbances", "runner_options",
-            "methods", "method_options"}
+            "methods", "method_options", "sensing"}
 METHOD_OPTION_KEYS = {"route", "rate_hz", "baseline_gains"}
 METHOD_ENTRY_KEYS = {"name", "gains", "baseline_gains"}   # a `methods` entry given as a mapping
 GENERATOR_ENDS = {"forest": (FOREST_START, FOREST_GOAL), "debris": (DEBRIS_START, DEBRIS_GOAL),
@@ -44,6 +44,12 @@ OPTIONS = {  # runner -> option: (default, min, max)
 WIND_KEYS = {"speed_mps", "from_deg", "vertical_mps", "turbulence", "turbulence_intensity", "seed", "altitude_m"}
 FAULT_KEYS = {"in", "out", "seed", "links"}
 GAIN_KEYS = [f.name for f in fields(Gains)]
+SENSES = ("map", "range", "depth", "both")     # map: the map given, no sensing (the reference)
+# sensing axis -> (simulator flag, min, max); None in a list: the sensor's default
+SENSING_AXES = {"noise": ("--sensor-noise", 0.0, 0.5), "dropout": ("--sensor-dropout", 0.0, 1.0),
+                "latency_ms": ("--sensor-latency-ms", 0.0, 2000.0), "fov_deg": ("--sensor-fov", 5.0, 360.0),
+                "rate_hz": ("--sensor-rate", 0.5, 200.0)}
+SENSING_KEYS = {"sense", "prior_map", "seed", *SENSING_AXES}
 
 
 @dataclass(frozen=True)
@@ -391,6 +397,59 @@ def _methods(doc, path, runner, dist):
     return out
 
 
+def _sensing_cases(d, path, runner, key="sensing"):
+    """The `sensing` axes (docs/SENSING.md, docs/BATCH.md): [None] when absent; else one
+    {sense, prior_map, seed, noise, dropout, latency_ms, fov_deg, rate_hz} per combination."""
+    if d is None:
+        return [None]
+    if runner != "mavlink":
+        _err(path, "sensing", "the sensors are the bundled simulator's: use runner mavlink")
+    if isinstance(d, list):             # a list of cases: each expanded, in turn
+        if not d:
+            _err(path, "sensing", "empty list: give at least one case")
+        out = []
+        for i, c in enumerate(d):
+            for x in _sensing_cases(c, f"{path}", runner, f"sensing[{i}]"):
+                if x not in out:
+                    out.append(x)
+        return out
+    _check_keys(d, SENSING_KEYS, path, key)
+    senses = d.get("sense", "range")
+    senses = senses if isinstance(senses, list) else [senses]
+    if not senses:
+        _err(path, f"{key}.sense", "empty grid: give at least one of " + ", ".join(SENSES))
+    for i, x in enumerate(senses):
+        if x not in SENSES:
+            _err(path, f"{key}.sense[{i}]", f"{x!r}: expected one of {', '.join(SENSES)}")
+    prior = d.get("prior_map", False)
+    if not isinstance(prior, bool):
+        _err(path, f"{key}.prior_map", f"{prior!r}: expected true (the map and the sensors) or false (sensors only)")
+    seed = d.get("seed", "scene")
+    if seed != "scene" and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
+        _err(path, f"{key}.seed", f"{seed!r}: expected 'scene' (the scene's seed) or an integer >= 0")
+    axes = []
+    for k, (_, lo, hi) in SENSING_AXES.items():
+        v = d.get(k, None)
+        vals = v if isinstance(v, list) else [v]
+        if not vals:
+            _err(path, f"{key}.{k}", "empty grid: give at least one value (null: the sensor's default)")
+        for i, x in enumerate(vals):
+            key = f"{key}.{k}[{i}]" if isinstance(v, list) else f"{key}.{k}"
+            if x is None:
+                continue
+            if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)) or not lo <= x <= hi:
+                _err(path, key, f"{x!r}: expected a number within {lo:g}..{hi:g} (or null: the sensor's default)")
+        axes.append((k, [None if x is None else float(x) for x in vals]))
+    out = []
+    for sense in senses:
+        for vals in itertools.product(*[a[1] for a in axes]):
+            case = {"sense": sense, "prior_map": prior if sense != "map" else True, "seed": seed,
+                    **dict(zip([a[0] for a in axes], vals))}
+            if case not in out:
+                out.append(case)
+    return out
+
+
 def load_spec(path: str | Path) -> Spec:
     path = str(path)
     doc = read_yaml(path)
@@ -414,9 +473,10 @@ def load_spec(path: str | Path) -> Spec:
                 _err(path, f"disturbances.{k}", "the inprocess runner has no link and no estimator: use runner mavlink")
     opts = _options(doc, path, runner)
     methods = _methods(doc, path, runner, dist)
+    sensing = _sensing_cases(doc.get("sensing"), path, runner)
     flights = []
-    for scene, (vname, vpath, veh, gpath, combo, gdoc), wind, fault, est, meth in itertools.product(
-            scenes, gains, winds, faults, estim, methods):
+    for scene, (vname, vpath, veh, gpath, combo, gdoc), wind, fault, est, meth, sens in itertools.product(
+            scenes, gains, winds, faults, estim, methods, sensing):
         if wind is not None and wind["seed"] == "scene":
             wind = {**wind, "seed": scene["seed"]}
         if fault is not None and fault["seed"] == "scene":
@@ -435,4 +495,6 @@ def load_spec(path: str | Path) -> Spec:
                 flights[-1]["gains_override"] = {**combo, **mg}
                 flights[-1]["gains"] = {k: doc_m[k] for k in GAIN_KEYS if k in doc_m}
             flights[-1]["method"] = meth
+        if sens is not None:            # only when the spec names sensing: older specs keep their keys
+            flights[-1]["sensing"] = {**sens, "seed": scene["seed"] if sens["seed"] == "scene" else sens["seed"]}
     return Spec(path, str(doc.get("name", Path(path).stem)), runner, flights)

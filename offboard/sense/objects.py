@@ -12,8 +12,9 @@ first versions flew one box per column: 146-288 rate-saturated ticks in the Quic
          becomes two boxes, not one that fills the corner)
       -> stacked: a rectangle is merged with the one in the slab above when their footprints
          agree within a voxel (a trunk is one tall box; the canopy on it is its own)
-      -> a box (PrimArrays BOX, NED, axes: the rectangle's two and down) covering its voxels,
-         taken down to the ground when its lowest voxel is within GROUND_JOIN_M of it.
+      -> a box (PrimArrays BOX, NED, axes: the rectangle's two and down) through its outer voxels'
+         centres horizontally and covering them vertically, taken down to the ground when its
+         lowest voxel is within GROUND_JOIN_M of it.
 A planar sensor sees one height: `extrude=True` makes every component a column from the ground
 to the band's top (the usual 2.5-D reading of a horizontal scan). Pure numpy + scipy.ndimage.
 """
@@ -31,6 +32,9 @@ MIN_FILL = 0.45         # a component filling less of its rectangle is split alo
 MAX_SPLIT_DEPTH = 3
 GROUND_JOIN_M = 1.0     # a box whose lowest voxel is this close to the ground reaches it
 EIGHT = np.ones((3, 3), bool)
+SHRINK_FLOOR = 0.25     # horizontally the box runs through its outer voxels' centres (within h/2 of
+#                         the surface seen, either way, where covering them overstated it by up to h);
+#                         a one-voxel object keeps half extents of h/4
 
 
 def _rectangles(cells: np.ndarray, h: float, depth: int = 0) -> list:
@@ -138,7 +142,8 @@ def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: 
         u = rect[1]
         axes[i] = np.array([[u[0], -u[1], 0.0], [u[1], u[0], 0.0], [0.0, 0.0, 1.0]])
         center[i] = [rect[0][0], rect[0][1], 0.5 * (z_top + z_bot)]
-        half[i] = [rect[2][0], rect[2][1], 0.5 * (z_bot - z_top)]
+        half[i] = [max(SHRINK_FLOOR * h, rect[2][0] - 0.5 * h), max(SHRINK_FLOOR * h, rect[2][1] - 0.5 * h),
+                   0.5 * (z_bot - z_top)]
     return geo.PrimArrays(np.full(n, geo.BOX, np.int64), center, axes, half, np.zeros(n),
                           ("a sensed object",) * n)
 

@@ -67,7 +67,7 @@ def test_returns_become_voxels_and_a_column_of_them_one_box():
     c = vm.occupied(0.0)
     assert len(c) == 10 and np.allclose(c[:, :2], [2.1, 0.1])
     b = objects.fit(vm.occupied_keys(0.0), vm.h)
-    assert len(b) == 1 and b.half[0] == pytest.approx([0.1, 0.1, 1.0])
+    assert len(b) == 1 and b.half[0] == pytest.approx([0.05, 0.05, 1.0])       # horizontally h/4
     assert b.center[0] == pytest.approx([2.1, 0.1, -2.0])
     g = objects.fit(vm.occupied_keys(0.0), vm.h, ground_z_ned=0.0)       # lowest voxel 1 m up: to the ground
     assert g.center[0][2] - g.half[0][2] == pytest.approx(-3.0) and g.center[0][2] + g.half[0][2] == pytest.approx(0.0)
@@ -96,6 +96,8 @@ def test_a_trunk_under_its_canopy_and_an_l_shaped_wall_are_four_boxes():
         x = (pts - c) @ A
         inside |= np.all(np.abs(x) <= hh + 1e-9, axis=1)
     assert inside.all()
+    trunk = b.half[np.argmin(np.prod(b.half, axis=1))]            # through its outer voxels' centres
+    assert trunk == pytest.approx([0.2, 0.2, 2.5])
     vol = float(np.prod(2 * b.half, axis=1).sum())                # and not much more than them
     assert vol < 2.5 * len(K) * h ** 3
 
