@@ -125,6 +125,12 @@ def _fly_arguments(f: argparse.ArgumentParser, mission: bool = False) -> None:
                         "a forward depth camera, or both; the companion knows only --map in advance (none: nothing)")
     f.add_argument("--world", help="with --sense and the bundled simulator: the world its sensors see "
                                    "(default: the scenario's map, or --map)")
+    f.add_argument("--sensor-clock", choices=("vehicle", "host"), default="vehicle",
+                   help="with --sense: the clock the sensors stamp captures with: the vehicle's (the bundled "
+                        "simulator; a sensor on the autopilot's clock) or this computer's monotonic clock, in us "
+                        "(a camera driver on the companion; the real-PX4 sensor emulator)")
+    f.add_argument("--frame", choices=("ENU", "NED"), default=None,
+                   help="with --sense and no map: the frame of --start/--goal/--via (default: --world's, else ENU)")
     f.add_argument("--obstacle-distance", type=_float, nargs="?", const=10.0, default=None, metavar="HZ",
                    help="show PX4 what the law sees: OBSTACLE_DISTANCE (72 bins, LOCAL_NED) at HZ (default 10), "
                         "for PX4's Collision Prevention after a takeover, QGC and the ULog (docs/SENSING.md)")

@@ -68,7 +68,9 @@ class SensorRig:
         for i, s in enumerate(self.sensors):
             if t_sim + 1e-9 < self.next_t[i]:
                 continue
-            self.next_t[i] += 1.0 / s.model.rate_hz
+            period = 1.0 / s.model.rate_hz
+            # on the rate's grid; a clock that starts late or jumps (a truth stream) restarts it
+            self.next_t[i] = self.next_t[i] + period if t_sim < self.next_t[i] + period else t_sim + period
             frame = s.measure(p_ned, R_ned_frd)
             t_usec = int(round(t_sim * 1e6))
             if isinstance(s.model, DepthCamera):

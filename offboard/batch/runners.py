@@ -224,8 +224,8 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
         sim = SimProcess(api_port=port, map_path=map_path, vehicle=f["vehicle_file"], start_map=start,
                          lockstep=True, airborne=bool(o["airborne"]), truth_log=str(truth),
                          extra_args=sim_flags(f) + sim_sense)
-        # sensing only: no map (the world file gives fly its frame only; the sensors are the simulator's)
-        known = ["--world", map_path] if fly_sense and not se["prior_map"] else ["--map", map_path]
+        # sensing only: no map (the sensors are the simulator's; fly is told the coordinates' frame)
+        known = ["--frame", m.frame] if fly_sense and not se["prior_map"] else ["--map", map_path]
         try:
             sim.start(timeout_s=60.0)
         except SimError as exc:

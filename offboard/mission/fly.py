@@ -189,7 +189,8 @@ def run_fly(a, log) -> int:
         mission.progress = ProgressMonitor(inp.gains.stall_window_s, inp.gains.stall_progress_m)
         if stream is not None:
             from ..sense.onboard import OnboardMap
-            mission.onboard = OnboardMap(stream, inp.obstacle_map, extrude=a.sense == "range")
+            mission.onboard = OnboardMap(stream, inp.obstacle_map, extrude=a.sense == "range",
+                                         host_clock=getattr(a, "sensor_clock", "vehicle") == "host")
             mission.face_travel = a.sense in ("depth", "both")
         mission.shown = shown
         mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle),

@@ -55,7 +55,7 @@ def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
         raise ConfigError("command line", "--world", "--sense with the bundled simulator needs the world its "
                                                      "sensors see (--world FILE, --scenario or --map)")
     if map_path is None:                              # an empty prior in the world's frame (coordinates only)
-        frame = load_map(world_path).frame if world_path else "ENU"
+        frame = getattr(a, "frame", None) or (load_map(world_path).frame if world_path else "ENU")
         m = dataclasses.replace(empty_map(frame), path="<sensed>")
     else:
         m = load_map(map_path, getattr(a, "voxel", None))

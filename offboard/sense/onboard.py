@@ -19,10 +19,11 @@ GROUND_BAND_M = 0.25     # returns this close to the known ground are the ground
 
 class OnboardMap:
     def __init__(self, stream, base_map, voxel_m: float = 0.2, radius_m: float = 6.0, every_s: float = 0.2,
-                 extrude: bool = False, band_m: float = 3.0):
+                 extrude: bool = False, band_m: float = 3.0, host_clock: bool = False):
         self.stream, self.base = stream, base_map
         self.vox = VoxelMap(voxel_m)
         self.poses = pts.PoseHistory()
+        self.host_clock = bool(host_clock)     # captures stamped on this computer's monotonic clock
         self.radius_m, self.every_s = radius_m, every_s
         self.extrude, self.band_m = bool(extrude), float(band_m)   # extrude: a planar sensor only
         self.keep_history = False      # keep every update's voxels and boxes (the viewer's record)
@@ -47,7 +48,9 @@ class OnboardMap:
         if not (s.has_position and s.has_attitude):
             return None
         t = float(s.t_pos_vehicle)
-        self.poses.add(t, s.p_ned, s.q_wxyz)
+        # the pose by the clock the captures are stamped with: the vehicle's, or (host) when this
+        # estimate arrived here (loopback or a serial line: milliseconds late)
+        self.poses.add(time.monotonic() if self.host_clock else t, s.p_ned, s.q_wxyz, t)
         w0 = time.perf_counter()
         self.vox.recentre(s.p_ned)
         for kind, x in self.stream.poll():
@@ -55,15 +58,16 @@ class OnboardMap:
             if pose is None or not pts.valid_pose(*pose):
                 self.counts["no_pose"] += 1
                 continue
+            tv = self.poses.vehicle_time(x.t_s)     # the map keeps vehicle time
             if kind == "depth":
                 p_hit = pts.depth_points(x, *pose)
-                self.vox.carve(pose[0], p_hit, x.t_s, stop_short_m=self.vox.h)
-                self.vox.insert(self._off_ground(p_hit), x.t_s)
+                self.vox.carve(pose[0], p_hit, tv, stop_short_m=self.vox.h)
+                self.vox.insert(self._off_ground(p_hit), tv)
                 self.counts["frames"] += 1
             else:
                 origin, hits, free = pts.planar_rays(x, *pose)
-                self.vox.carve(origin, np.vstack([hits, free]), x.t_s, stop_short_m=self.vox.h)
-                self.vox.insert(self._off_ground(hits), x.t_s)
+                self.vox.carve(origin, np.vstack([hits, free]), tv, stop_short_m=self.vox.h)
+                self.vox.insert(self._off_ground(hits), tv)
                 self.counts["scans"] += 1
         if t < self._t_next:
             return None

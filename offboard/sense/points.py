@@ -23,10 +23,12 @@ class PoseHistory:
         self.buf: deque = deque()
         self.keep_s, self.tolerance_s = keep_s, tolerance_s
 
-    def add(self, t_s: float, p_ned: np.ndarray, q_wxyz: np.ndarray) -> None:
+    def add(self, t_s: float, p_ned: np.ndarray, q_wxyz: np.ndarray, t_vehicle_s: float | None = None) -> None:
+        """A pose at t_s on the captures' clock; t_vehicle_s: the same instant on the vehicle's."""
         if self.buf and t_s <= self.buf[-1][0]:
             return
-        self.buf.append((t_s, np.array(p_ned, float), np.array(q_wxyz, float)))
+        self.buf.append((t_s, np.array(p_ned, float), np.array(q_wxyz, float),
+                         t_s if t_vehicle_s is None else float(t_vehicle_s)))
         while self.buf and self.buf[0][0] < t_s - self.keep_s:
             self.buf.popleft()
 
@@ -38,6 +40,11 @@ class PoseHistory:
         if abs(best[0] - t_s) > self.tolerance_s:
             return None
         return best[1], frames.quat_to_rot(best[2])
+
+    def vehicle_time(self, t_s: float) -> float:
+        """The vehicle's time of the capture at t_s (on the captures' clock)."""
+        best = min(self.buf, key=lambda s: abs(s[0] - t_s))
+        return best[3] + (t_s - best[0])
 
 
 def _to_ned(pts_sensor, p_ned, R_ned_frd, R_frd_sensor, p_frd_m):

@@ -51,7 +51,8 @@ def pytest_collection_modifyitems(config, items):
 
 
 def fly(name: str, case: str, seed: int = 0, backend: str = "pymavlink", timeout_s: float = 240.0,
-        extra: str = "", hover_s: float | None = None, env: dict | None = None, scene: str = "forest") -> Flight:
+        extra: str = "", hover_s: float | None = None, env: dict | None = None, scene: str = "forest",
+        sense: str | None = None) -> Flight:
     """One PX4 boot + one driver case; returns the recorded flight (artifacts kept in ARTIFACTS)."""
     out = ARTIFACTS / name
     if out.exists():
@@ -63,6 +64,8 @@ def fly(name: str, case: str, seed: int = 0, backend: str = "pymavlink", timeout
         cmd += [f"--extra={extra}"]
     if hover_s is not None:
         cmd += ["--hover-s", str(hover_s)]
+    if sense is not None:
+        cmd += ["--sense", sense]
     with open(out / "driver.log", "w") as log:
         proc = subprocess.run(cmd, cwd=REPO, stdout=log, stderr=subprocess.STDOUT, timeout=timeout_s,
                               env={**os.environ, **(env or {})})

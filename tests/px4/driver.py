@@ -150,6 +150,9 @@ def main(argv=None) -> int:
     ap.add_argument("--backend", default="pymavlink", choices=("pymavlink", "mavsdk"))
     ap.add_argument("--hover-s", type=float, default=40.0)
     ap.add_argument("--extra", default="", help="extra `offboard fly` arguments (space separated)")
+    ap.add_argument("--sense", default=None, choices=("range", "depth", "both"),
+                    help="no map for the companion: it flies on what the sensor emulator (sim/sensor_emulator.py) "
+                         "sees in the scene, cast on SIH's truth")
     ap.add_argument("--out", required=True)
     a = ap.parse_args(argv)
     out = Path(a.out)
@@ -158,7 +161,7 @@ def main(argv=None) -> int:
     truth.start()
     gcs.start()
     meta: dict = {"case": a.case, "seed": a.seed, "backend": a.backend, "t_start": time.time()}
-    relay = companion = None
+    relay = companion = emulator = None
     try:
         if not gcs.wait(lambda g: g.px4_sysid is not None, 15.0):
             raise SystemExit("no PX4 heartbeat on the GCS link")
@@ -191,10 +194,26 @@ def main(argv=None) -> int:
             items, wps = mission_items(start, goal, gcs.origin, home, a.scene)
             meta.update(mission_waypoints_ned=wps, mission_ack=gcs.upload_mission(items))
             meta["goal_ned"] = wps[-1]
+        known = ["--map", str(map_path)]
+        if a.sense:                     # the emulator sees the scene; the companion only its streams
+            sensor_port, emu_truth = free_udp_port(), free_udp_port()
+            emulator = subprocess.Popen(
+                [sys.executable, "-m", "sim.sensor_emulator", "--world", str(map_path), "--origin", *map(str, gcs.origin),
+                 "--truth-port", str(emu_truth), "--sense", a.sense, "--sensor-port", str(sensor_port),
+                 "--summary", str(out / "emulator.json")],
+                stdout=open(out / "emulator.log", "w"), stderr=subprocess.STDOUT)
+            t_ready = time.monotonic() + 60.0          # bound, and its casts compiled (a cold cache: ~10 s)
+            while '"ready"' not in (out / "emulator.log").read_text() and time.monotonic() < t_ready:
+                if emulator.poll() is not None:
+                    raise SystemExit(f"sensor emulator exited: {(out / 'emulator.log').read_text()[-500:]}")
+                time.sleep(0.1)
+            truth.forward_to = emu_truth
+            known = ["--sense", a.sense, "--sensor-listen", str(sensor_port), "--frame", "NED", "--sensor-clock", "host"]
+            meta["sense"] = a.sense
         port = free_udp_port()
         relay = Relay(port)
         relay.start()
-        args = ["--connect", f"udpin://127.0.0.1:{port}", "--backend", a.backend, "--map", str(map_path),
+        args = ["--connect", f"udpin://127.0.0.1:{port}", "--backend", a.backend, *known,
                 "--verbose", "--quiet",
                 "--summary", str(out / "companion_summary.json"), "--log", str(out / "companion_log.csv")]
         if a.case != "mission":
@@ -222,6 +241,12 @@ def main(argv=None) -> int:
         return 0
     finally:
         meta["t_end"] = time.time()
+        if emulator is not None:
+            emulator.terminate()
+            try:
+                emulator.wait(timeout=5.0)
+            except subprocess.TimeoutExpired:
+                emulator.kill()
         for part in (relay, truth, gcs):
             if part is not None:
                 part.stop()

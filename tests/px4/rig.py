@@ -74,9 +74,13 @@ class Truth(_Listener):
     def __init__(self):
         super().__init__(SIH_TRUTH_PORT)
         self.rows: list[tuple] = []
+        self.forward_to: int | None = None     # a port that gets every truth message too (the sensor emulator)
+        self._fwd = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
 
     def handle(self, msg, t_wall: float) -> None:
         if msg.get_type() == "HIL_STATE_QUATERNION":
+            if self.forward_to:
+                self._fwd.sendto(msg.get_msgbuf(), ("127.0.0.1", self.forward_to))
             q = msg.attitude_quaternion
             self.rows.append((t_wall, msg.time_usec * 1e-6, msg.lat * 1e-7, msg.lon * 1e-7, msg.alt * 1e-3,
                               msg.vx * 0.01, msg.vy * 0.01, msg.vz * 0.01, q[0], q[1], q[2], q[3],

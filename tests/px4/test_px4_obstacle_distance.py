@@ -17,9 +17,14 @@ SDLOG_VISION_AND_AVOIDANCE = 1 << 7      # PX4's logger profile bit that logs ob
 
 
 def test_px4_logs_what_the_companion_shows_it():
-    from pyulog import ULog
     f = fly("forest_obstacle_distance", "forest", seed=2, extra=f"--obstacle-distance {RATE_HZ:g}")
     check_forest_flight(f)
+    check_obstacle_distance_logged(f)
+
+
+def check_obstacle_distance_logged(f) -> None:
+    """PX4's ULog holds the companion's OBSTACLE_DISTANCE at the rate sent, LOCAL_NED, nearest as sent."""
+    from pyulog import ULog
     mine = f.summary["obstacle_distance"]
     (ulg,) = sorted((f.out / "px4").rglob("*.ulg"))
     u = ULog(str(ulg), ["obstacle_distance"])

@@ -1,0 +1,32 @@
+"""No map on real PX4 (issue 21, item 2): seeded forests flown by the companion on what a sensor
+sees, with no map. SIH simulates no horizontal sensor, so sim/sensor_emulator.py casts the depth
+camera or the planar range sensor against the forest on SIH's truth (HIL_STATE_QUATERNION) and
+sends the streams the bundled simulator sends; the companion gets no --map. Judged on SIH's truth
+as every forest flight is, and PX4's ULog must hold the companion's OBSTACLE_DISTANCE (what the
+law sees, from the sensed map) at the rate it was sent."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from .conftest import fly
+from .test_px4_forest import check_forest_flight
+from .test_px4_obstacle_distance import RATE_HZ, check_obstacle_distance_logged
+
+
+@pytest.mark.parametrize("sense,seed", [("depth", 0), ("range", 1)])
+def test_px4_forest_with_no_map_on_a_sensor(sense, seed):
+    f = fly(f"forest_sense_{sense}", "forest", seed=seed, sense=sense,
+            extra=f"--obstacle-distance {RATE_HZ:g}" if sense == "depth" else "")
+    check_forest_flight(f)
+    s = f.summary
+    assert s["map"] == "<sensed>" and s["sensing"]["sense"] == sense
+    emu = json.loads((f.out / "emulator.json").read_text())
+    print({"sensing": s["sensing"], "emulator": emu})
+    kind = "depth" if sense == "depth" else "planar"
+    assert emu["sent"][kind] > 100 and emu["bad_truth"] == 0
+    assert s["sensing"]["stream"][kind] >= 0.9 * emu["sent"][kind]       # loopback: next to nothing lost
+    assert s["sensing"]["max_boxes"] > 0 and s["sensing"]["no_pose"] <= 0.02 * s["sensing"]["stream"][kind]
+    if sense == "depth":
+        check_obstacle_distance_logged(f)
