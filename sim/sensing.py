@@ -61,6 +61,7 @@ class SensorRig:
         self.mav = adapter.encoder(1, SENSOR_COMPID)
         self.pending: list = []          # (t_release, n, payload)
         self.n = 0
+        self.sent_depth_seq = 0          # the depth stream's own sequence (the companion counts gaps)
         self.sent = {"planar": 0, "depth": 0}
         self.send_errors = 0
 
@@ -77,12 +78,14 @@ class SensorRig:
                 m = s.model
                 fx = (m.width / 2.0) / math.tan(math.radians(m.hfov_deg) / 2.0)
                 fy = (m.height / 2.0) / math.tan(math.radians(m.vfov_deg) / 2.0)
-                data, kind = wire.encode_depth(self.n, t_usec, fx, fy, m.width / 2.0, m.height / 2.0,
+                data, kind = wire.encode_depth(self.sent_depth_seq, t_usec, fx, fy, m.width / 2.0, m.height / 2.0,
                                                m.min_m, m.max_m, frame), "depth"
             else:
                 m = s.model
                 msg = od.encode(frame, m.increment_deg, m.angle_offset_deg, m.min_m, m.max_m, t_usec)
                 data, kind = bytes(msg.pack(self.mav)), "planar"
+            if kind == "depth":
+                self.sent_depth_seq += 1
             heapq.heappush(self.pending, (t_sim + s.model.latency_s, self.n, kind, data))
             self.n += 1
         while self.pending and self.pending[0][0] <= t_sim + 1e-9:

@@ -5,6 +5,7 @@ import json
 import signal
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -32,6 +33,11 @@ from .progress import ProgressMonitor
 from .recorder import Recorder
 from .runner import Mission, MissionConfig
 from .simproc import SimError, SimProcess
+
+
+def sensed_record_path(log_path) -> str:
+    """Where a flight's sensed-map record goes: beside its log (`LOG.sensed.npz`)."""
+    return str(Path(log_path).with_suffix("")) + ".sensed.npz"
 
 
 def _note_reduced_margins(inp, margin_m: float, points_ned) -> None:
@@ -149,9 +155,17 @@ def run_fly(a, log) -> int:
     try:
         sense_args: list = []
         if getattr(a, "sense", None):
+            from ..sense.onboard import OnboardMap
             from ..sense.stream import SensorStream
             stream = SensorStream(port=a.sensor_listen)
             sense_args = ["--sense", a.sense, "--sensor-port", str(stream.port)]
+            # built (and its kernels compiled) before the link opens: nothing slow between the
+            # first telemetry and the first tick
+            onboard = OnboardMap(stream, inp.obstacle_map, extrude=a.sense == "range",
+                                 host_clock=getattr(a, "sensor_clock", "vehicle") == "host")
+            if route is not None:
+                from .routing import warm_up_sensed
+                warm_up_sensed()
         if bundled:
             from .simproc import free_udp_port
             port = free_udp_port()
@@ -188,9 +202,8 @@ def run_fly(a, log) -> int:
         mission = Mission(link, ctl, cfg, inp.obstacle_map, recorder=rec, log=log)
         mission.progress = ProgressMonitor(inp.gains.stall_window_s, inp.gains.stall_progress_m)
         if stream is not None:
-            from ..sense.onboard import OnboardMap
-            mission.onboard = OnboardMap(stream, inp.obstacle_map, extrude=a.sense == "range",
-                                         host_clock=getattr(a, "sensor_clock", "vehicle") == "host")
+            mission.onboard = onboard
+            onboard.keep_history = bool(a.log or a.plot)
             mission.face_travel = a.sense in ("depth", "both")
         mission.shown = shown
         mission.certificate = _certificate(inp, safety_margin(a, inp.vehicle),
@@ -247,6 +260,8 @@ def run_fly(a, log) -> int:
         summary = FlightSummary.of(**fields)
         if rec is not None and a.log:
             rec.write(a.log)
+        if stream is not None and a.log:
+            onboard.write_history(sensed_record_path(a.log))
     except PreflightRefused as exc:
         summary = flight_summary.preflight_refused(f"preflight: {exc}", exc.report.as_dict())
     except (LinkError, SimError) as exc:

@@ -38,6 +38,22 @@ def plan_for(obstacle_map, margin_m: float, start_ned, goal_ned, params: RoutePa
     return route, time.perf_counter() - t0
 
 
+def warm_up_sensed() -> None:
+    """Plan once round a box, so that a replan on sensed boxes in flight finds the route's box
+    kernels compiled (a cold numba cache took ~8 s there on real PX4: stale telemetry)."""
+    from .. import geometry as geo
+    from ..config.maps import empty_map
+    m = empty_map("NED").with_ground_default(9.81)
+    box = geo.PrimArrays(np.array([geo.BOX], np.int64), np.array([[2.0, 0.0, -1.5]]), np.eye(3)[None],
+                         np.array([[0.3, 0.3, 1.5]]), np.zeros(1), ("warm-up",))
+    import dataclasses
+    m = dataclasses.replace(m, prims=box)
+    try:
+        plan_for(m, 0.3, np.array([0.0, 0.0, -1.5]), np.array([4.0, 0.0, -1.5]))
+    except NoRouteError:
+        pass
+
+
 def _direction(m, p, i: int) -> np.ndarray:
     """Unit direction from p toward obstacle i's nearest surface point (minus the gradient of its
     exact distance, central differences)."""

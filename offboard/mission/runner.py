@@ -8,6 +8,7 @@ HEARTBEAT shows it (DO_SET_MODE is ACKed twice); refusals come as COMMAND_ACK re
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -44,6 +45,14 @@ def _dist(a, b) -> float:
         bx, by, bz = np.asarray(b, float).reshape(3).tolist()
         x, y, z = x - bx, y - by, z - bz
     return math.sqrt(x * x + y * y + z * z)
+
+
+def _replan(replan, p_ned, avoid):
+    """A new follower, or None when there is no route on what is known now."""
+    try:
+        return replan(p_ned, avoid)
+    except ValueError:                  # NoRouteError
+        return None
 
 
 @dataclass
@@ -140,6 +149,7 @@ class Mission:
         self.height = RangeHeight(obstacle_map)   # the rangefinder's correction of PX4's height
         self.onboard = None            # optional sense.onboard.OnboardMap: the map the sensors build
         self._t_sensed_replan = -1e9
+        self._replan_job = None        # real time: the replan running on its thread
         self.face_travel = False       # turn the nose toward the subgoal (a forward-looking sensor)
         self.shown = None              # optional sense.px4out.ObstacleDistanceOut: what PX4 is shown
 
@@ -322,21 +332,37 @@ class Mission:
     def _replan_if_blocked(self, s) -> None:
         """Sensing: the route ahead now enters a sensed obstacle's grown surface: replan from here
         on what is known now (docs/SENSING.md). No route on it: fly on (the law goes round what
-        it sees; the stall monitor has the last word)."""
+        it sees; the stall monitor has the last word). In real time the plan runs on a thread
+        (its kernels release the GIL) and the follower changes on the tick after it is done;
+        in lockstep it runs in the tick (simulated time waits, and runs repeat)."""
+        job = self._replan_job
+        if job is not None:
+            if job.is_alive():
+                return
+            self._replan_job = None
+            self._take_replan(job.result)
         t = self.mission_t()
         if (self.replan is None or not s.has_position or t - self._t_sensed_replan < self.SENSED_REPLAN_EVERY_S
                 or not self.follower.blocked_ahead()):
             return
         self._t_sensed_replan = t
-        try:
-            f = self.replan(np.array(s.p_ned, float), list(self._avoid))
-        except ValueError:
-            self.onboard.counts["replans_failed"] = self.onboard.counts.get("replans_failed", 0) + 1
+        p, avoid = np.array(s.p_ned, float), list(self._avoid)
+        if self.clock.lockstep:
+            self._take_replan(_replan(self.replan, p, avoid))
+            return
+        job = threading.Thread(target=lambda: setattr(job, "result", _replan(self.replan, p, avoid)), daemon=True)
+        job.result = None
+        self._replan_job = job
+        job.start()
+
+    def _take_replan(self, f) -> None:
+        key = "replans" if f is not None else "replans_failed"
+        self.onboard.counts[key] = self.onboard.counts.get(key, 0) + 1
+        if f is None or self.follower is None:
             return
         f.obs, f.sight_prior_only = self.ctl.obstacles, True
         self.follower = f
         self._t_route = -1e9
-        self.onboard.counts["replans"] = self.onboard.counts.get("replans", 0) + 1
 
     def _stop_and_classify(self, why: str) -> None:
         """Telemetry stopped: stop streaming at once (PX4's failsafe takes over), then tell

@@ -22,6 +22,7 @@ class OnboardMap:
                  extrude: bool = False, band_m: float = 3.0, host_clock: bool = False):
         self.stream, self.base = stream, base_map
         self.vox = VoxelMap(voxel_m)
+        VoxelMap.warm_up()
         self.poses = pts.PoseHistory()
         self.host_clock = bool(host_clock)     # captures stamped on this computer's monotonic clock
         self.radius_m, self.every_s = radius_m, every_s
@@ -86,6 +87,26 @@ class OnboardMap:
             m = dataclasses.replace(m, prims=geo.PrimArrays.concat([m.prims, boxes]))
         self.update_ms.append(1e3 * (time.perf_counter() - w0))
         return m
+
+    def write_history(self, path) -> None:
+        """The record of every update (docs/SENSING.md "The record"): an .npz with t (U,), p_ned
+        (U, 3), voxels (V, 3) NED with voxel_update (V,), boxes' centre (B, 3), axes (B, 3, 3),
+        half (B, 3) with box_update (B,): what the law flew on, update by update."""
+        from ..atomic import atomic_path
+        H = self.history
+        t = np.array([h[0] for h in H], float)
+        p = np.array([h[1] for h in H], float).reshape(-1, 3)
+        vox = np.concatenate([h[2] for h in H]) if H else np.zeros((0, 3))
+        vu = np.concatenate([np.full(len(h[2]), i) for i, h in enumerate(H)]) if H else np.zeros(0, int)
+        B = [h[3] for h in H]
+        bc = np.concatenate([b.center for b in B]) if B else np.zeros((0, 3))
+        ba = np.concatenate([b.axes for b in B]) if B else np.zeros((0, 3, 3))
+        bh = np.concatenate([b.half for b in B]) if B else np.zeros((0, 3))
+        bu = np.concatenate([np.full(len(b), i) for i, b in enumerate(B)]) if B else np.zeros(0, int)
+        with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+            np.savez_compressed(fh, t=t, p_ned=p, voxels=vox.astype(np.float32), voxel_update=vu.astype(np.int32),
+                                box_center=bc, box_axes=ba, box_half=bh, box_update=bu.astype(np.int32),
+                                voxel_m=np.float64(self.vox.h))
 
     def summary(self) -> dict:
         u = np.array(self.update_ms) if self.update_ms else np.zeros(1)

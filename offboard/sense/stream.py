@@ -1,5 +1,7 @@
 """The companion's sensor port: the sensors' datagrams in (offboard/sense/wire.py), decoded scans
-and frames out, every bad or late one dropped and counted, never raised. Non-blocking."""
+and frames out, every bad or late one dropped and counted, never raised. Non-blocking. `lost`:
+the gaps in each stream's sequence numbers between datagrams received (lost on the way or in a
+full socket buffer; not what was sent before the port was first read or after it closed)."""
 from __future__ import annotations
 
 import math
@@ -33,8 +35,9 @@ class SensorStream:
         self.sock.setblocking(False)
         self.port = int(self.sock.getsockname()[1])
         self.parser = adapter.Parser()
-        self.counts = {"planar": 0, "depth": 0, "bad": 0, "wrong_frame": 0, "out_of_order": 0}
+        self.counts = {"planar": 0, "depth": 0, "bad": 0, "wrong_frame": 0, "out_of_order": 0, "lost": 0}
         self._last_t = {"planar": -math.inf, "depth": -math.inf}
+        self._last_seq = {"planar": None, "depth": None}     # gaps between those received: lost on the way
 
     def poll(self, max_datagrams: int = 64) -> list:
         """[(kind, PlanarScan | DepthFrame)] of what arrived, oldest first."""
@@ -50,7 +53,12 @@ class SensorStream:
             item = self._decode(data)
             if item is None:
                 continue
-            kind, x = item
+            kind, x, seq = item
+            item = (kind, x)
+            last, mod = self._last_seq[kind], (256 if kind == "planar" else 1 << 32)
+            if last is not None and 0 < (seq - last) % mod < mod // 2:
+                self.counts["lost"] += (seq - last) % mod - 1
+            self._last_seq[kind] = seq
             if not x.t_s > self._last_t[kind]:
                 self.counts["out_of_order"] += 1
                 continue
@@ -62,7 +70,8 @@ class SensorStream:
     def _decode(self, data: bytes):
         if data[:4] == wire.DEPTH_MAGIC:
             try:
-                return "depth", wire.decode_depth(data)
+                f = wire.decode_depth(data)
+                return "depth", f, f.seq
             except wire.WireError:
                 self.counts["bad"] += 1
                 return None
@@ -80,7 +89,7 @@ class SensorStream:
             self.counts["bad"] += 1
             return None
         return "planar", PlanarScan(m.time_usec * 1e-6, FRAMES[m.frame], b, r, m.min_distance / 100.0,
-                                    m.max_distance / 100.0)
+                                    m.max_distance / 100.0), m.get_seq()
 
     def close(self) -> None:
         self.sock.close()

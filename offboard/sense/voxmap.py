@@ -99,14 +99,14 @@ def _occupied(score, t_seen, o, shape, lo, hi, t, out):
 
 
 class VoxelMap:
-    def __init__(self, voxel_m: float = 0.2, size_m: tuple = (32.0, 32.0, 20.0)):
+    def __init__(self, voxel_m: float = 0.2, size_m: tuple = (32.0, 32.0, 16.0)):
         self.h = float(voxel_m)
         self.shape = np.array([max(4, int(round(s / self.h))) for s in size_m], np.int64)
-        n = int(np.prod(self.shape))
-        self.score = np.zeros(n, np.float64)
-        self.t_seen = np.zeros(n, np.float64)
-        self.t_free = np.full(n, -np.inf)
-        self.stamp = np.zeros(n, np.int64)
+        n = int(np.prod(self.shape))          # 2 M voxels at 0.2 m: 33 MB
+        self.score = np.zeros(n, np.float32)
+        self.t_seen = np.zeros(n, np.float32)  # vehicle seconds: 0.25 ms resolution after an hour
+        self.t_free = np.full(n, -np.inf, np.float32)
+        self.stamp = np.zeros(n, np.int32)     # the last insert/carve call that met the voxel
         self.o = None                  # key of the window's first voxel (set by the first recentre)
         self.call = 0
         self.inserted = 0
@@ -132,6 +132,14 @@ class VoxelMap:
     def _next_call(self) -> int:
         self.call += 1
         return self.call
+
+    @staticmethod
+    def warm_up() -> None:
+        """Compile (or load) the kernels now, not in flight."""
+        v = VoxelMap(1.0, (4.0, 4.0, 4.0))
+        v.carve(np.zeros(3), np.array([[1.5, 0.0, 0.0]]), 0.0, 0.5)
+        v.insert(np.array([[1.5, 0.0, 0.0]]), 0.0)
+        v.occupied_keys(0.0, np.zeros(3), 2.0, 2.0)
 
     def insert(self, pts_ned: np.ndarray, t: float) -> None:
         pts = np.asarray(pts_ned, float).reshape(-1, 3)

@@ -55,7 +55,11 @@ def test_the_sensor_port_drops_and_counts_bad_input():
         time.sleep(0.1)
         got += st.poll()
         assert [k for k, _ in got] == ["planar", "depth"]
-        assert st.counts == {"planar": 1, "depth": 1, "bad": 2, "wrong_frame": 1, "out_of_order": 1}
+        assert st.counts == {"planar": 1, "depth": 1, "bad": 2, "wrong_frame": 1, "out_of_order": 1, "lost": 0}
+        for seq in (2, 5):                                                          # 3 and 4 never came
+            _send(st.port, wire.encode_depth(seq, 2_600_000 + seq, 3.0, 3.0, 3.0, 2.0, 0.2, 10.0, img))
+        got = _poll(st, 2)
+        assert len(got) == 2 and st.counts["lost"] == 2
     finally:
         st.close()
 

@@ -26,7 +26,9 @@ def test_px4_forest_with_no_map_on_a_sensor(sense, seed):
     print({"sensing": s["sensing"], "emulator": emu})
     kind = "depth" if sense == "depth" else "planar"
     assert emu["sent"][kind] > 100 and emu["bad_truth"] == 0
-    assert s["sensing"]["stream"][kind] >= 0.9 * emu["sent"][kind]       # loopback: next to nothing lost
-    assert s["sensing"]["max_boxes"] > 0 and s["sensing"]["no_pose"] <= 0.02 * s["sensing"]["stream"][kind]
+    st = s["sensing"]["stream"]
+    assert st["lost"] <= 0.02 * st[kind] and st["bad"] == 0           # loopback: next to nothing lost
+    # no pose: what arrived before the first estimate (the emulator starts first) or off it by > 30 ms
+    assert s["sensing"]["max_boxes"] > 0 and s["sensing"]["no_pose"] <= 0.05 * s["sensing"]["stream"][kind]
     if sense == "depth":
         check_obstacle_distance_logged(f)
