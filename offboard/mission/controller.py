@@ -85,6 +85,7 @@ class Controller:
         self._blend: BlendState | None = None
         self.v_ned: np.ndarray | None = None       # the velocity of the last step (velocity.py)
         self.yaw_ref_rad: float | None = None
+        self.yaw_rate_max_radps: float | None = None   # None: the gains' (a camera flight sets its own)
         self.heading_hold = gains.k_yaw > 0.0 and abs(abs(float(vehicle.thrust_axis_frd[2])) - 1.0) < 1e-9
         warm_up(self.params, self.obstacles)      # compile before any loop is timed
 
@@ -158,6 +159,6 @@ class Controller:
         omega = cmd.omega_frd
         if self.heading_hold and self.yaw_ref_rad is not None:
             omega = heading_rates(omega, R_ned_frd, self.yaw_ref_rad, self.gains.k_yaw,
-                                  self.gains.yaw_rate_max_radps)
+                                  self.yaw_rate_max_radps or self.gains.yaw_rate_max_radps)
         sp = self.mapper.setpoint(omega, self.u_n)   # u at the end of the period
         return Tick(sp, cmd, self.u_n, self.observer.d_hat_ned.copy(), yaw_of(R_ned_frd), v_ned)

@@ -47,6 +47,11 @@ def _dist(a, b) -> float:
     return math.sqrt(x * x + y * y + z * z)
 
 
+FACE_VELOCITY_MPS = 0.5    # sensing with a camera: above this speed the nose follows the velocity
+CAMERA_YAW_RATE_RADPS = 1.0   # sensing with a camera: the nose turns this fast (the gains' 0.5 left a
+#                               trunk 54 deg off the nose while the vehicle flew at it)
+
+
 def _replan(replan, p_ned, avoid):
     """A new follower, or None when there is no route on what is known now."""
     try:
@@ -319,13 +324,17 @@ class Mission:
             self.ctl.set_map(m)
             if self.follower is not None:
                 self.follower.obs = self.ctl.obstacles
-                self.follower.sight_prior_only = True
                 self._replan_if_blocked(s)
         if self.face_travel and s.has_position and self.phase in (CLIMB, FLY):
-            aim = self.goal_ned if self.phase == CLIMB else self.target_ned   # climbing: turn to the goal already
-            d = np.asarray(aim, float)[:2] - s.p_ned[:2]
-            if float(np.hypot(*d)) > 1.0:
+            # the camera looks where the vehicle goes: along its horizontal velocity once it moves
+            # (the law's way round an obstacle is not the line to the subgoal: a trunk at the edge
+            # of the view was seen 0.5 m away), else toward the subgoal (climbing: the goal)
+            v = np.asarray(s.v_ned, float)[:2] if s.v_ned is not None else np.zeros(2)
+            aim = self.goal_ned if self.phase == CLIMB else self.target_ned
+            d = v if float(np.hypot(*v)) > FACE_VELOCITY_MPS else np.asarray(aim, float)[:2] - s.p_ned[:2]
+            if float(np.hypot(*d)) > (1e-6 if d is v else 1.0):
                 self.ctl.yaw_ref_rad = math.atan2(float(d[1]), float(d[0]))
+            self.ctl.yaw_rate_max_radps = CAMERA_YAW_RATE_RADPS
 
     SENSED_REPLAN_EVERY_S = 1.0   # at most one replan on what was sensed this often (mission time)
 
@@ -360,7 +369,7 @@ class Mission:
         self.onboard.counts[key] = self.onboard.counts.get(key, 0) + 1
         if f is None or self.follower is None:
             return
-        f.obs, f.sight_prior_only = self.ctl.obstacles, True
+        f.obs = self.ctl.obstacles
         self.follower = f
         self._t_route = -1e9
 

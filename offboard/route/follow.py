@@ -67,11 +67,7 @@ class RouteFollower:
         self.v_lim = self.v_max
         self.goal = self.pts[0].copy()   # the law's goal (set by update)
         self.remaining_m = float(self.sigma[-1])   # the route still to fly from the vehicle (update)
-        # sensing (docs/SENSING.md): the route was planned on what was known before; the obstacles
-        # sensed since are the law's to go round (its detection radius), not a line of sight's
-        # to block: a straight route through a sensed trunk would otherwise hold the subgoal in
-        # front of it. Only the prior's grid then blocks the line of sight.
-        self.sight_prior_only = False
+
 
     @property
     def subgoal_ned(self) -> np.ndarray:
@@ -96,7 +92,7 @@ class RouteFollower:
         g = self.route.grid
         if g is not None and not segment_clear(g.occ, g.origin_ned, g.h, p_ned, q_ned, True):
             return False
-        return self.sight_prior_only or segment_law_clear(self.obs, p_ned, q_ned, self.step, self.los_clear_m)
+        return segment_law_clear(self.obs, p_ned, q_ned, self.step, self.los_clear_m)
 
     def not_into(self, p_ned, q_ned, c_p: float) -> bool:
         """The segment p -> q stays out of the law's grown surfaces (by 5 cm, or by what the
@@ -106,9 +102,6 @@ class RouteFollower:
         Quickstart lost 6.5 s falling back), and off the centre of a tight gap every line from
         the vehicle starts inside it (on real PX4 the vehicle stopped in the gap and drifted to
         the margin). A roof's edge between them still blocks it."""
-        if self.sight_prior_only:
-            g = self.route.grid
-            return g is None or segment_clear(g.occ, g.origin_ned, g.h, p_ned, q_ned, True)
         return segment_law_clear(self.obs, p_ned, q_ned, self.step, min(0.05, c_p - 0.05))
 
     def update(self, p_ned) -> np.ndarray:

@@ -27,6 +27,7 @@ class OnboardMap:
         self.host_clock = bool(host_clock)     # captures stamped on this computer's monotonic clock
         self.radius_m, self.every_s = radius_m, every_s
         self.extrude, self.band_m = bool(extrude), float(band_m)   # extrude: a planar sensor only
+        self.camera_hfov_rad: float | None = None    # the depth camera's, from its frames
         self.keep_history = False      # keep every update's voxels and boxes (the viewer's record)
         self.history: list = []        # (t vehicle s, p_ned, occupied voxel centres NED, boxes)
         self._t_next = -1e9
@@ -61,6 +62,7 @@ class OnboardMap:
                 continue
             tv = self.poses.vehicle_time(x.t_s)     # the map keeps vehicle time
             if kind == "depth":
+                self.camera_hfov_rad = 2.0 * math.atan(0.5 * x.depth_mm.shape[1] / x.fx)
                 p_hit = pts.depth_points(x, *pose)
                 self.vox.carve(pose[0], p_hit, tv, stop_short_m=self.vox.h)
                 self.vox.insert(self._off_ground(p_hit), tv)
