@@ -1,12 +1,12 @@
-# Issue 21's study, the planar range sensor (72 bins of 5 deg, 0.2-12 m, 10 Hz): the first 30
+# Issue 21's study, the planar range sensor (72 bins of 5 deg, 0.2-12 m, 10 Hz): the first 20
 # seeded forests through the bundled simulator with its estimator, no map; nominal, and degraded
-# (100 ms latency, 10 % dropouts, the 12 bins of the 60 deg ahead). 30 forests x 2 = 60 flights.
+# (100 ms latency, 10 % dropouts, the 12 bins of the 60 deg ahead). 20 forests x 2 = 40 flights.
 version: 1
 name: sensing_forests_range
 runner: mavlink
 scenes:
   - generator: forest
-    seeds: {from: 0, to: 29}
+    seeds: {from: 0, to: 19}
 vehicles: [px4_sih_quadx]
 gains: {file: ../gains/sih_rate.yaml}
 sensing:
