@@ -19,36 +19,18 @@ def _obstacles_map_frame(m):
     return cyl, sph
 
 
-_EDGES = [(0, 1), (0, 2), (0, 4), (1, 3), (1, 5), (2, 3), (2, 6), (3, 7), (4, 5), (4, 6), (5, 7), (6, 7)]
-
-
 def _draw_prims(m, ax, ax2):
-    """Boxes (wireframe + footprint), capsules (thick segments), ellipsoids (surfaces); planes
-    are not drawn (named in the title)."""
-    from .geometry import BOX, ELLIPSOID
+    """Each primitive by its module's `plot` (offboard/primitives: boxes as a wireframe and a
+    footprint, capsules as thick segments, ellipsoids as surfaces); what is not drawn (planes) is
+    counted, and named in the title."""
+    from .primitives.registry import by_kind
     pr = getattr(m, "prims", None)
     if pr is None:
         return 0
     n_planes = 0
     for k, c, A, h, r in zip(pr.kind, pr.center, pr.axes, pr.half, pr.radius):
-        if k == BOX and np.count_nonzero(h) == 1 and r > 0:        # capsule
-            ends = m.to_map_frame(np.array([c - A @ h, c + A @ h]))
-            ax.plot(*ends.T, color="dimgray", lw=3)
-            ax2.plot(ends[:, 0], ends[:, 1], color="dimgray", lw=max(2.0, 20 * r), solid_capstyle="round")
-        elif k == BOX:
-            sgn = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
-            corners = m.to_map_frame(c + (sgn * (h + r)) @ A.T)
-            for i, j in _EDGES:
-                ax.plot(*corners[[i, j]].T, color="slategray", lw=0.8)
-            foot = corners[[0, 2, 6, 4, 0]]          # the bottom face (yaw-only boxes: the footprint)
-            ax2.fill(foot[:, 0], foot[:, 1], color="slategray", alpha=0.5)
-        elif k == ELLIPSOID:
-            uu, vv = np.mgrid[0:2 * np.pi:16j, 0:np.pi:9j]
-            loc = np.stack([h[0] * np.cos(uu) * np.sin(vv), h[1] * np.sin(uu) * np.sin(vv), h[2] * np.cos(vv)], -1)
-            pts = m.to_map_frame(c + loc @ A.T)
-            ax.plot_surface(pts[..., 0], pts[..., 1], pts[..., 2], color="peru", alpha=0.4, linewidth=0)
-            ax2.fill(pts[:, 4, 0], pts[:, 4, 1], color="peru", alpha=0.4)
-        else:
+        p = by_kind(int(k))
+        if p.plot is None or not p.plot(m, ax, ax2, c, A, h, r):
             n_planes += 1
     return n_planes
 

@@ -1,4 +1,5 @@
-"""Collision checks against the obstacle map, with the shared exact geometry (`offboard.geometry`).
+"""Collision checks against the obstacle map, with the shared exact geometry (`offboard.geometry`;
+each kinded primitive's `collision`, offboard/primitives, through the compiled dispatch).
 
 A body of radius r at p collides with an obstacle when its centre is closer than r to the
 obstacle's surface (or inside it): cylinders, spheres, planes (walls, ceilings, the map's bounds),
@@ -68,7 +69,7 @@ def _nearest(p, cyl_p, cyl_a, cyl_r, sph_c, sph_r, kind, center, axes, half, rad
         if c < best or k_best < 0:
             best, k_best = c, n0 + k
     for k in range(kind.shape[0]):
-        c = geo.prim_distance(p, kind[k], center[k], axes[k], half[k], radius[k])
+        c = geo.prim_collision_distance(p, kind[k], center[k], axes[k], half[k], radius[k])
         if c < best or k_best < 0:
             best, k_best = c, n0 + n1 + k
     return best, k_best

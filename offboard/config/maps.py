@@ -1,8 +1,9 @@
 """Obstacle map files, format versions 1 and 2 (docs/CONTRACTS.md). Loaded into NED once, here.
 
 Format 1: cylinders and spheres, read exactly as before. Format 2 adds `ground`, `bounds` and the
-types plane, box, capsule, ellipsoid (docs/OBSTACLES.md has their geometry), and refuses unknown
-keys. Importers (RotorPy world JSON, point clouds) live in `importers.py`, built on this module's
+types of the registered primitives (offboard/primitives/registry.py: plane, box, capsule,
+ellipsoid; each module declares its tables and parser; docs/OBSTACLES.md has their geometry), and
+refuses unknown keys. Importers (RotorPy world JSON, point clouds) live in `importers.py`, built on this module's
 `ObstacleMap` and builders; `mapfile.load_map` reads any of them by the file's suffix.
 """
 from __future__ import annotations
@@ -13,14 +14,22 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import frames, geometry as geo
+from ..primitives.arrays import prim
+from ..primitives.box import from_extents as box_from_extents
+from ..primitives.common import RADIUS as _RADIUS, axes_to_ned, type_param as _type, vec_param as _vec
+from ..primitives.plane import make as plane_prim
+from ..primitives.registry import PRIMITIVES, by_type
 from .errors import ConfigError
 from .fields import Fields
 from .schema import Param, Table
 
+__all__ = ["ObstacleMap", "empty_map", "parse_map", "check_point_free", "prim", "plane_prim", "box_from_extents",
+           "axes_to_ned", "bounds_prims", "resolve_floor", "OBSTACLES", "OBSTACLE_TYPES", "OBSTACLE_TYPES_2"]
+
 MAP_VERSION = 2
 MAP_VERSIONS = (1, 2)
 OBSTACLE_TYPES = ("cylinder", "sphere")
-OBSTACLE_TYPES_2 = ("cylinder", "sphere", "plane", "box", "capsule", "ellipsoid")
+OBSTACLE_TYPES_2 = OBSTACLE_TYPES + tuple(t for p in PRIMITIVES.values() for t in p.types)
 BOUND_FACES = ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")
 
 # --- the tables: one declaration per key (docs/PARAMETERS.md is generated from them) ------------
@@ -45,41 +54,12 @@ BOUNDS = Table("map bounds", "`bounds:` as a mapping.", (
 ))
 
 
-def _type(kind: str) -> Param:
-    return Param("type", "str", "", f"`{kind}`", choices=(kind,))
-
-
-def _vec(name: str, doc: str, **kw) -> Param:
-    return Param(name, "float[3]", "m", doc, **kw)
-
-
-_YAW = Param("yaw_deg", "float", "deg", "rotation about the map's z axis, right-handed (or q_wxyz; neither: "
-             "aligned)", default=None)
-_QUAT = Param("q_wxyz", "float[4]", "-", "unit quaternion, local -> map (or yaw_deg)", default=None, nonzero=True)
-_RADIUS = Param("radius", "float", "m", "radius", min=0.0, gt=True)
 OBSTACLES = {t.name.split()[-1]: t for t in (
     Table("obstacle cylinder", "Infinite cylinder (formats 1 and 2).", (
         _type("cylinder"), _vec("point", "a point on the axis"),
         Param("axis", "float[3]", "-", "axis direction (normalized at load)", nonzero=True), _RADIUS)),
     Table("obstacle sphere", "Sphere (formats 1 and 2).", (_type("sphere"), _vec("center", "centre"), _RADIUS)),
-    Table("obstacle plane", "Half-space (format 2).", (
-        _type("plane"), _vec("point", "a point on the plane"),
-        Param("normal", "float[3]", "-", "normal pointing into free space (normalized at load)", nonzero=True))),
-    Table("obstacle box", "Box, rounded by `rounding` (format 2): either center + size (+ yaw_deg | q_wxyz) "
-          "or min + max (axis-aligned).", (
-        _type("box"), _vec("center", "centre (with size)", default=None),
-        _vec("size", "full extents along the box's axes, each > 0 (with center)", default=None),
-        _vec("min", "lower corner, axis-aligned (with max)", default=None),
-        _vec("max", "upper corner, each coordinate > min's (with min)", default=None),
-        _YAW, _QUAT, Param("rounding", "float", "m", "corner radius: the set within this of the box", default=0.0,
-                           min=0.0))),
-    Table("obstacle capsule", "Segment a-b grown by a radius (format 2).", (
-        _type("capsule"), _vec("a", "one end of the segment"), _vec("b", "the other end (not equal to a)"),
-        _RADIUS)),
-    Table("obstacle ellipsoid", "Ellipsoid (format 2).", (
-        _type("ellipsoid"), _vec("center", "centre"),
-        Param("radii", "float[3]", "m", "semi-axes along the local axes", min=0.0, gt=True), _YAW, _QUAT)),
-)}
+)} | {t.name.split()[-1]: t for p in PRIMITIVES.values() for t, _ in p.schemas}   # the primitives' own
 GROUND_MODES = ("file", "default", "off")   # ground given in the file; not said (vehicle decides); turned off
 
 
@@ -191,29 +171,6 @@ def empty_map(frame: str = "ENU") -> ObstacleMap:
 
 
 # --- builders (NED) shared with the importers --------------------------------------------------
-def axes_to_ned(A_map: np.ndarray, frame: str) -> np.ndarray:
-    """Local axes (columns, in the map frame) to NED columns. ENU -> NED is a reflection, so the
-    local frame may come out left-handed: boxes and ellipsoids are symmetric, nothing changes."""
-    return frames.map_to_ned(np.asarray(A_map, float).T, frame).T
-
-
-def prim(kind: int, center_ned, axes_ned, half, radius, label: str) -> geo.PrimArrays:
-    return geo.PrimArrays(np.array([kind], np.int64), np.asarray(center_ned, float).reshape(1, 3),
-                          np.asarray(axes_ned, float).reshape(1, 3, 3),
-                          np.asarray(half, float).reshape(1, 3), np.array([float(radius)]), (label,))
-
-
-def plane_prim(point_ned, normal_ned, label: str) -> geo.PrimArrays:
-    """A half-space; `normal_ned` (unit) points into free space. Stored as axes with the normal
-    in column 2 and a tangent in column 0 (for the steering's escape direction)."""
-    n = np.asarray(normal_ned, float)
-    n = n / np.linalg.norm(n)
-    t = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    t1 = np.cross(n, t)
-    t1 /= np.linalg.norm(t1)
-    return prim(geo.PLANE, point_ned, np.column_stack([t1, np.cross(n, t1), n]), np.zeros(3), 0.0, label)
-
-
 def bounds_prims(lo_ned: np.ndarray, hi_ned: np.ndarray) -> geo.PrimArrays:
     """The faces of the free box [lo, hi] (NED) as inward-facing half-spaces, labelled by the
     NED face (`bounds north_min`...): (the five walls and ceiling, the floor)."""
@@ -225,74 +182,6 @@ def bounds_prims(lo_ned: np.ndarray, hi_ned: np.ndarray) -> geo.PrimArrays:
         parts.append(plane_prim(lo_ned, e, f"bounds {names[k]}_min"))
         parts.append(plane_prim(hi_ned, -e, f"bounds {names[k]}_max"))
     return geo.PrimArrays.concat(parts[:5]), parts[5]
-
-
-def box_from_extents(lo_map, hi_map, frame: str, label: str, rounding: float = 0.0) -> geo.PrimArrays:
-    lo_n, hi_n = frames.map_to_ned(lo_map, frame), frames.map_to_ned(hi_map, frame)
-    lo, hi = np.minimum(lo_n, hi_n), np.maximum(lo_n, hi_n)
-    return prim(geo.BOX, 0.5 * (lo + hi), np.eye(3), 0.5 * (hi - lo), rounding, label)
-
-
-# --- format 2 ---------------------------------------------------------------------------------
-def _rotation(f: Fields, T: Table) -> np.ndarray:
-    """Local axes (columns) in the map frame: `yaw_deg` about the map's z axis (right-handed),
-    or a unit quaternion `q_wxyz` (local -> map); neither: aligned with the map's axes."""
-    if f.has("yaw_deg") and f.has("q_wxyz"):
-        f.fail("q_wxyz", "give either yaw_deg or q_wxyz, not both")
-    if f.has("yaw_deg"):
-        y = np.radians(T.get(f, "yaw_deg"))
-        c, s = np.cos(y), np.sin(y)
-        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    if f.has("q_wxyz"):
-        q = T.get(f, "q_wxyz")
-        if abs(float(np.linalg.norm(q)) - 1.0) > 1e-6:
-            f.fail("q_wxyz", f"must be a unit quaternion, |q| = {float(np.linalg.norm(q)):.6g}")
-        return frames.quat_to_rot(q / np.linalg.norm(q))
-    return np.eye(3)
-
-
-def _parse_box(f: Fields, frame: str, label: str) -> geo.PrimArrays:
-    T = OBSTACLES["box"]
-    rounding = T.get(f, "rounding")
-    if f.has("min") or f.has("max"):
-        for bad in ("center", "size", "yaw_deg", "q_wxyz"):
-            if f.has(bad):
-                f.fail(bad, "a box is either center + size (+ yaw_deg | q_wxyz) or min + max (axis-aligned)")
-        lo, hi = T.get(f, "min", required=True), T.get(f, "max", required=True)
-        for k in range(3):
-            if not hi[k] > lo[k]:
-                f.fail("max", f"degenerate box: max[{k}] = {hi[k]} must be > min[{k}] = {lo[k]}")
-        return box_from_extents(lo, hi, frame, label, rounding)
-    center, size = T.get(f, "center", required=True), T.get(f, "size", required=True)
-    for k in range(3):
-        if not size[k] > 0:
-            f.fail("size", f"degenerate box: size[{k}] = {size[k]} must be > 0")
-    A = axes_to_ned(_rotation(f, T), frame)
-    return prim(geo.BOX, frames.map_to_ned(center, frame), A, 0.5 * size, rounding, label)
-
-
-def _parse_capsule(f: Fields, frame: str, label: str) -> geo.PrimArrays:
-    T = OBSTACLES["capsule"]
-    a = frames.map_to_ned(T.get(f, "a"), frame)
-    b = frames.map_to_ned(T.get(f, "b"), frame)
-    r = T.get(f, "radius")
-    L = float(np.linalg.norm(b - a))
-    if not L > 1e-9:
-        f.fail("b", f"zero-length capsule: b equals a ({f.d['b']!r}); use a sphere")
-    z = (b - a) / L
-    t = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = np.cross(t, z)
-    x /= np.linalg.norm(x)
-    return prim(geo.BOX, 0.5 * (a + b), np.column_stack([x, np.cross(z, x), z]),
-                [0.0, 0.0, 0.5 * L], r, label)
-
-
-def _parse_ellipsoid(f: Fields, frame: str, label: str) -> geo.PrimArrays:
-    T = OBSTACLES["ellipsoid"]
-    center = T.get(f, "center")
-    radii = T.get(f, "radii")
-    A = axes_to_ned(_rotation(f, T), frame)
-    return prim(geo.ELLIPSOID, frames.map_to_ned(center, frame), A, radii, 0.0, label)
 
 
 def _parse_ground(top: Fields, frame: str):
@@ -361,15 +250,8 @@ def parse_map(doc: dict, path: str) -> ObstacleMap:
             sc.append(frames.map_to_ned(center, frame))
             sr.append(radius)
             si.append(i)
-        elif kind == "plane":
-            point = frames.map_to_ned(T.get(f, "point"), frame)
-            prims.append(plane_prim(point, frames.map_to_ned(T.get(f, "normal"), frame), label))
-        elif kind == "box":
-            prims.append(_parse_box(f, frame, label))
-        elif kind == "capsule":
-            prims.append(_parse_capsule(f, frame, label))
-        else:
-            prims.append(_parse_ellipsoid(f, frame, label))
+        else:                                   # a registered primitive's own parser
+            prims.append(by_type(kind)[1](f, frame, label))
     ground_z, ground_mode = _parse_ground(top, frame) if version >= 2 else (None, "default")
     bounds = _parse_bounds(top, frame) if version >= 2 else None
     floor = geo.PrimArrays.empty()

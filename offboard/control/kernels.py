@@ -11,70 +11,33 @@ import math
 import numpy as np
 from numba import njit
 
-from ..geometry import BOX as PRIM_BOX, PLANE as PRIM_PLANE
+from ..primitives.dispatch import prim_law_surface
+from ..primitives.kjets import (  # noqa: F401  (the kernels' arithmetic, shared)
+    add as _add,
+    cross as _cross,
+    dot as _dot,
+    local_jet as _local_jet,
+    mtv as _mtv,
+    mv as _mv,
+    sadd as _sadd,
+    scl as _scl,
+    sexp as _sexp,
+    sfun as _sfun,
+    slin as _slin,
+    smul as _smul,
+    srecip as _srecip,
+    ssig as _ssig,
+    ssoftplus as _ssoftplus,
+    ssqrt as _ssqrt,
+    sub as _sub,
+    svmul as _svmul,
+    vcross as _vcross,
+    vdot as _vdot,
+    world_dir as _world_dir,
+)
 from .envelope import envelope_kernel
 
 _OPT = dict(cache=True, fastmath=False, nogil=True)
-
-
-@njit(**_OPT)
-def _add(a, b):
-    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
-
-
-@njit(**_OPT)
-def _sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-@njit(**_OPT)
-def _scl(s, a):
-    return (s * a[0], s * a[1], s * a[2])
-
-
-@njit(**_OPT)
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@njit(**_OPT)
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-@njit(**_OPT)
-def _smul(a, b):
-    return (a[0] * b[0], a[1] * b[0] + a[0] * b[1], a[2] * b[0] + 2.0 * a[1] * b[1] + a[0] * b[2])
-
-
-@njit(**_OPT)
-def _sfun(a, f0, f1, f2):
-    return (f0, f1 * a[1], f2 * a[1] * a[1] + f1 * a[2])
-
-
-@njit(**_OPT)
-def _ssqrt(a):
-    s = math.sqrt(a[0])
-    return _sfun(a, s, 0.5 / s, -0.25 / (s * s * s))
-
-
-@njit(**_OPT)
-def _srecip(a):
-    r = 1.0 / a[0]
-    return _sfun(a, r, -r * r, 2.0 * r * r * r)
-
-
-@njit(**_OPT)
-def _sexp(a):
-    e = math.exp(a[0])
-    return _sfun(a, e, e, e)
-
-
-@njit(**_OPT)
-def _ssig(a, k):
-    s = 0.5 * (1.0 + math.tanh(0.5 * k * a[0]))
-    ds = k * s * (1.0 - s)
-    return _sfun(a, s, ds, k * ds * (1.0 - 2.0 * s))
 
 
 @njit(**_OPT)
@@ -89,24 +52,6 @@ def _sramp(a, delta):
     ds = 30.0 * x * x * (x - 1.0) * (x - 1.0) / delta
     dds = 60.0 * x * (x - 1.0) * (2.0 * x - 1.0) / (delta * delta)
     return _sfun(a, s, ds, dds)
-
-
-@njit(**_OPT)
-def _vdot(A, B):
-    return (_dot(A[0], B[0]), _dot(A[1], B[0]) + _dot(A[0], B[1]),
-            _dot(A[2], B[0]) + 2.0 * _dot(A[1], B[1]) + _dot(A[0], B[2]))
-
-
-@njit(**_OPT)
-def _vcross(A, B):
-    return (_cross(A[0], B[0]), _add(_cross(A[1], B[0]), _cross(A[0], B[1])),
-            _add(_add(_cross(A[2], B[0]), _scl(2.0, _cross(A[1], B[1]))), _cross(A[0], B[2])))
-
-
-@njit(**_OPT)
-def _svmul(s, V):
-    return (_scl(s[0], V[0]), _add(_scl(s[1], V[0]), _scl(s[0], V[1])),
-            _add(_add(_scl(s[2], V[0]), _scl(2.0 * s[1], V[1])), _scl(s[0], V[2])))
 
 
 @njit(**_OPT)
@@ -188,22 +133,6 @@ def gyro_kernel(p, v, a, jk, cyl_point, cyl_axis, cyl_radius, ic, sph_center, sp
     if prims[6].shape[0] > 0:          # format-2 primitives in range (docs/OBSTACLES.md)
         out += prim_kernel(P, V, V, prims, kobs, katt, lam, eps, k_d, rd)
     return out
-
-
-@njit(**_OPT)
-def _mv(R, x):
-    """R @ x for a 3x3 array and a 3-tuple."""
-    return (R[0, 0] * x[0] + R[0, 1] * x[1] + R[0, 2] * x[2],
-            R[1, 0] * x[0] + R[1, 1] * x[1] + R[1, 2] * x[2],
-            R[2, 0] * x[0] + R[2, 1] * x[1] + R[2, 2] * x[2])
-
-
-@njit(**_OPT)
-def _mtv(R, x):
-    """R^T @ x."""
-    return (R[0, 0] * x[0] + R[1, 0] * x[1] + R[2, 0] * x[2],
-            R[0, 1] * x[0] + R[1, 1] * x[1] + R[2, 1] * x[2],
-            R[0, 2] * x[0] + R[1, 2] * x[1] + R[2, 2] * x[2])
 
 
 @njit(**_OPT)
@@ -324,82 +253,14 @@ def law_kernel(full, p_a, v_a, R, w_a, u, ud, goal_a, fhat_a, m, J_a, e_a, f0_a,
     return out
 
 
-# --- format-2 primitives (plane, rounded box / capsule, ellipsoid): docs/OBSTACLES.md ---------
-# Each gives the jets of its smooth surface distance s and of the unit direction d toward it;
-# `_prim_term` turns (s, d) into the jet of G_i p_dot. `primitives.py` is the numpy reference.
+# --- the kinded primitives (offboard/primitives: plane, rounded box / capsule, ellipsoid) ----------
+# Each gives the jets of its smooth surface distance s and of the unit direction d toward it
+# (its module's `law_surface`, called by kind through offboard/primitives/dispatch.py);
+# `_prim_term_m` turns (s, d) into the jet of G_i p_dot. `primitives.py` is the numpy reference.
 ESCAPE_FRACTION = 0.25     # primitives.ESCAPE_FRACTION
 
 
-@njit(**_OPT)
-def _ssoftplus(a, kappa):
-    """q(a) = log(1 + exp(kappa a)) / kappa (C-infinity, > max(a, 0)), stably."""
-    x = a[0]
-    q = max(x, 0.0) + math.log1p(math.exp(-kappa * abs(x))) / kappa
-    s = 0.5 * (1.0 + math.tanh(0.5 * kappa * x))
-    return _sfun(a, q, s, kappa * s * (1.0 - s))
-
-
-@njit(**_OPT)
-def _slin(a, c0, c1):
-    """c0 + c1 a for constants."""
-    return (c0 + c1 * a[0], c1 * a[1], c1 * a[2])
-
-
-@njit(**_OPT)
-def _sadd(a, b):
-    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
-
-
-@njit(**_OPT)
-def _local_jet(P, c, A):
-    """Per order: A^T (p - c) for the value, A^T p^(k) for the derivatives, as scalar jets."""
-    X = (_mtv(A, _sub(P[0], c)), _mtv(A, P[1]), _mtv(A, P[2]))
-    return ((X[0][0], X[1][0], X[2][0]), (X[0][1], X[1][1], X[2][1]), (X[0][2], X[1][2], X[2][2]))
-
-
-@njit(**_OPT)
-def _world_dir(g0, g1, g2, A):
-    """Unit world vector jet -A g / |g| from local component jets g0, g1, g2."""
-    n2 = _sadd(_sadd(_smul(g0, g0), _smul(g1, g1)), _smul(g2, g2))
-    inv = _srecip(_ssqrt(n2))
-    u0, u1, u2 = _smul(g0, inv), _smul(g1, inv), _smul(g2, inv)
-    return (_scl(-1.0, _mv(A, (u0[0], u1[0], u2[0]))), _scl(-1.0, _mv(A, (u0[1], u1[1], u2[1]))),
-            _scl(-1.0, _mv(A, (u0[2], u1[2], u2[2]))))
-
-
-@njit(**_OPT)
-def _box_axis(x, h, kappa):
-    """phi(x) = q(x - h) + q(-x - h) (smooth distance beyond the slab |x| <= h) and phi'(x)."""
-    a_p = _slin(x, -h, 1.0)
-    a_m = _slin(x, -h, -1.0)
-    sp, sm = _ssig(a_p, kappa), _ssig(a_m, kappa)
-    return _sadd(_ssoftplus(a_p, kappa), _ssoftplus(a_m, kappa)), (sp[0] - sm[0], sp[1] - sm[1], sp[2] - sm[2])
-
-
-@njit(**_OPT)
-def prim_surface(P, kind, c, A, h, r, off, kappa):
-    """(s, d): jets of the law's surface distance and of the unit direction toward the surface."""
-    if kind == PRIM_PLANE:
-        n = (A[0, 2], A[1, 2], A[2, 2])
-        s = (_dot(n, _sub(P[0], c)), _dot(n, P[1]), _dot(n, P[2]))
-        nd = _scl(-1.0, n)
-        return s, (nd, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
-    x = _local_jet(P, c, A)
-    if kind == PRIM_BOX:
-        f0, g0 = _box_axis(x[0], h[0], kappa)
-        f1, g1 = _box_axis(x[1], h[1], kappa)
-        f2, g2 = _box_axis(x[2], h[2], kappa)
-        nrm = _ssqrt(_sadd(_sadd(_smul(f0, f0), _smul(f1, f1)), _smul(f2, f2)))
-        s = (nrm[0] - r - off, nrm[1], nrm[2])
-        return s, _world_dir(_smul(f0, g0), _smul(f1, g1), _smul(f2, g2), A)
-    y0, y1, y2 = _scl(1.0 / h[0], x[0]), _scl(1.0 / h[1], x[1]), _scl(1.0 / h[2], x[2])
-    ny = _ssqrt(_sadd(_sadd(_smul(y0, y0), _smul(y1, y1)), _smul(y2, y2)))
-    inv_ny = _srecip(ny)
-    g0, g1, g2 = (_smul(_scl(1.0 / h[0], y0), inv_ny), _smul(_scl(1.0 / h[1], y1), inv_ny),
-                  _smul(_scl(1.0 / h[2], y2), inv_ny))
-    ng = _ssqrt(_sadd(_sadd(_smul(g0, g0), _smul(g1, g1)), _smul(g2, g2)))
-    s = _smul((ny[0] - 1.0, ny[1], ny[2]), _srecip(ng))
-    return s, _world_dir(g0, g1, g2, A)
+prim_surface = prim_law_surface   # (s, d) by kind: offboard/primitives/dispatch.py
 
 
 @njit(**_OPT)
@@ -437,27 +298,3 @@ def _prim_term_m(V, M, s, d, bias, kobs, katt, lam, eps, k_d, rd, v0):
     k = _smul(_smul(k1, k2), inv_n)
     gain = (kobs * k[0], kobs * k[1], kobs * k[2])
     return _svmul(gain, _vcross(w, M))
-
-
-@njit(**_OPT)
-def _softplus_value(x, kappa):
-    return max(x, 0.0) + math.log1p(math.exp(-kappa * abs(x))) / kappa
-
-
-@njit(**_OPT)
-def prim_law_distance(p, kind, c, A, h, r, off, kappa):
-    """Value of the law's surface distance s (no jets, no direction): the spatial index's range
-    test; the same expressions as the value order of `prim_surface`."""
-    if kind == PRIM_PLANE:
-        return _dot((A[0, 2], A[1, 2], A[2, 2]), _sub((p[0], p[1], p[2]), (c[0], c[1], c[2])))
-    x = _mtv(A, _sub((p[0], p[1], p[2]), (c[0], c[1], c[2])))
-    if kind == PRIM_BOX:
-        n2 = 0.0
-        for i in range(3):
-            f = _softplus_value(x[i] - h[i], kappa) + _softplus_value(-x[i] - h[i], kappa)
-            n2 += f * f
-        return math.sqrt(n2) - r - off
-    y0, y1, y2 = x[0] / h[0], x[1] / h[1], x[2] / h[2]
-    ny = math.sqrt(y0 * y0 + y1 * y1 + y2 * y2)
-    g0, g1, g2 = y0 / h[0] / ny, y1 / h[1] / ny, y2 / h[2] / ny
-    return (ny - 1.0) / math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)

@@ -13,11 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry import BOX, ELLIPSOID, PLANE, PrimArrays
+from ..geometry import PLANE, PrimArrays
+from ..primitives.jets import jcross, jdot, jexp, jfun, jmul, jrecip, jscale, jsigmoid, jsqrt
+from ..primitives.registry import PRIMITIVES
 from .errors import InsideObstacleError
-from .jets import jcross, jdot, jexp, jfun, jmul, jrecip, jscale, jsigmoid, jsqrt
 from .kernels import gyro_kernel
-from .primitives import BOX_KAPPA, ESCAPE_BIAS_NED, SURFACE_SPEED_MPS, box_offset, prims_reference
+from .primitives import BOX_KAPPA, ESCAPE_BIAS_NED, SURFACE_SPEED_MPS, prims_reference
 from .spatial import PrimIndex, SpatialIndex, brute_force_nearby
 
 # Obstacles farther than rd + SKIP_SIGMOID_UNITS / k_d from their surface contribute below
@@ -86,7 +87,11 @@ class ObstacleSet:
         self.pr_axes = np.ascontiguousarray(prims.axes, float).reshape(-1, 3, 3)
         self.pr_half = np.ascontiguousarray(prims.half, float).reshape(-1, 3)
         self.pr_radius = np.ascontiguousarray(prims.radius, float).reshape(-1)
-        self.pr_offset = np.where(self.pr_kind == BOX, box_offset(self.pr_half), 0.0).reshape(-1)
+        self.pr_offset = np.zeros(len(self.pr_kind))    # each primitive's `law_offset` (boxes: the smoothing's)
+        for p in PRIMITIVES.values():
+            sel = self.pr_kind == p.kind
+            if p.law_offset is not None and sel.any():
+                self.pr_offset[sel] = p.law_offset(self.pr_half[sel], BOX_KAPPA)
         self.pr_counts = counts               # False: the ground (not a clearance, see nearby_prims)
         self.pr_label = tuple(prims.label)
         self.rebuild_index()
@@ -121,12 +126,11 @@ class ObstacleSet:
                              f"(cylinders, spheres, prims: {ncyl + nsph + len(pr.kind)}), got {inflate_m!r}")
         kc, ks, kp = k[:ncyl], k[ncyl:ncyl + nsph], k[ncyl + nsph:]
         center, half, radius = pr.center.copy(), pr.half.copy(), pr.radius.copy()
-        plane, ell = pr.kind == PLANE, pr.kind == ELLIPSOID
-        center[plane] += kp[plane][:, None] * pr.axes[plane][:, :, 2]
-        if ell.any():   # h_i + c m, c = (h_max + h_min) / (2 sqrt(h_max h_min)) >= 1 (Kantorovich)
-            hm, hn = half[ell].max(axis=1), half[ell].min(axis=1)
-            half[ell] += (kp[ell] * (hm + hn) / (2.0 * np.sqrt(hm * hn)))[:, None]
-        radius[~plane & ~ell] += kp[~plane & ~ell]
+        for p in PRIMITIVES.values():       # each primitive's `inflate` (conservative: docs/OBSTACLES.md)
+            sel = pr.kind == p.kind
+            if sel.any():
+                center[sel], half[sel], radius[sel] = p.inflate(center[sel], pr.axes[sel], half[sel], radius[sel],
+                                                                kp[sel])
         inflated = PrimArrays(pr.kind, center, pr.axes, half, radius, pr.label)
         return cls(m.cyl_point_ned, m.cyl_axis_ned, m.cyl_radius + kc, m.sph_center_ned,
                    m.sph_radius + ks, inflated, _ground(getattr(m, "ground_z_ned", None), ground_z_ned))

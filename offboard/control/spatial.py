@@ -326,8 +326,9 @@ def brute_force_nearby(cyl_point, cyl_axis, cyl_radius, sph_center, sph_radius, 
 # offset: the law's distance s >= |p - c| - that radius). Planes (few: the ground, bounds faces,
 # walls) and ellipsoids (whose law distance is a lower bound that can be well below the true
 # distance off their axes) are tested directly. The range test is on the law's own distance s
-# (kernels.prim_law_distance), so a skipped primitive contributes below exp(-20) of kobs.
-from .kernels import PRIM_BOX, prim_law_distance  # noqa: E402
+# (offboard/primitives/dispatch.py prim_law_distance), so a skipped primitive contributes below exp(-20) of kobs.
+from ..primitives.dispatch import prim_law_distance  # noqa: E402
+from ..primitives.registry import PRIMITIVES  # noqa: E402
 
 
 @njit(**_OPT)
@@ -367,7 +368,8 @@ class PrimIndex:
     def __init__(self, kind, center, axes, half, radius, offset, kappa):
         self.arrays = (kind, center, axes, half, radius, offset, float(kappa))
         n = len(kind)
-        boxes = np.nonzero(kind == PRIM_BOX)[0].astype(np.int64)
+        gridded = [p.kind for p in PRIMITIVES.values() if p.grid_indexed]   # boxes and capsules
+        boxes = np.nonzero(np.isin(kind, gridded))[0].astype(np.int64)
         if len(boxes) >= GRID_MIN:
             rb = (np.linalg.norm(half, axis=1) + radius + offset)[:, None] * (1.0 + 1e-9) + 1e-9
             grid = _Grid(center - rb, center + rb, boxes)

@@ -61,9 +61,10 @@ def grid_extent(obstacle_map, points_ned, pad_m: float, z_pad_m: float) -> tuple
     m = obstacle_map
     boxes = []
     pr = m.prims
-    finite = pr.kind != geo.PLANE
+    rb = geo.prim_bounding_radius(pr.kind, pr.half, pr.radius)
+    finite = np.isfinite(rb)                 # the bounded primitives (not the planes)
     if finite.any():
-        r = geo.prim_bounding_radius(pr.kind[finite], pr.half[finite], pr.radius[finite])
+        r = rb[finite]
         boxes.append(np.stack([pr.center[finite] - r[:, None], pr.center[finite] + r[:, None]], axis=1))
     if len(m.sph_radius):
         boxes.append(np.stack([m.sph_center_ned - m.sph_radius[:, None], m.sph_center_ned + m.sph_radius[:, None]],
