@@ -2,9 +2,14 @@
 whitelists: what a layer may import is listed; anything else fails, naming the file and import.
 
 - the control law (offboard/control) imports only numpy, numba, math, dataclasses, typing,
-  __future__, its own package and the neutral exact geometry;
-- the neutral modules (frames, geometry, dynamics, wind, config, paths, px4, spin) import only the
-  standard library, numpy/numba/yaml/plyfile and each other: both sides may use them;
+  __future__, its own package, the neutral exact geometry and the obstacle primitives;
+- the obstacle primitives (offboard/primitives: one module per kind, docs/ARCHITECTURE.md) import
+  only numpy, numba, the standard library's math/hashlib/dataclasses/typing, themselves, the frames,
+  the key tables (offboard/tables.py) and the registry helper: the law, the route, the config
+  loader, the viewer and the simulator all use them;
+- the neutral modules (frames, geometry, dynamics, wind, config, paths, px4, spin, primitives,
+  tables, registry) import only the standard library, numpy/numba/yaml/plyfile and each other:
+  both sides may use them;
 - the simulator imports the standard library, numpy, numba, yaml, pymavlink, mavlink_px4, itself
   and the neutral modules: never the companion's law, link, mission, daemon, CLI;
 - the companion (offboard, benchmarks) never imports the simulator (it starts it as a process);
@@ -32,9 +37,12 @@ from .conftest import REPO
 
 STDLIB = set(sys.stdlib_module_names) | {"__future__"}
 LAW_ALLOWED = {"numpy", "numba", "math", "dataclasses", "typing", "__future__", "offboard.control",
-               "offboard.geometry"}
+               "offboard.geometry", "offboard.primitives"}
+PRIMITIVES_ALLOWED = {"numpy", "numba", "math", "hashlib", "dataclasses", "typing", "__future__",
+                      "offboard.primitives", "offboard.frames", "offboard.tables", "offboard.registry"}
 NEUTRAL = {"offboard.frames", "offboard.geometry", "offboard.dynamics", "offboard.wind", "offboard.config",
-           "offboard.paths", "offboard.px4", "offboard.spin", "offboard.raycast", "offboard.sense.wire"}
+           "offboard.paths", "offboard.px4", "offboard.spin", "offboard.raycast", "offboard.sense.wire",
+           "offboard.primitives", "offboard.tables", "offboard.registry"}
 NEUTRAL_ALLOWED = STDLIB | {"numpy", "numba", "yaml", "plyfile", "mavlink_px4"} | NEUTRAL   # mavlink_px4: neutral too
 SIM_ALLOWED = STDLIB | {"numpy", "numba", "yaml", "pymavlink", "mavlink_px4", "sim"} | NEUTRAL
 LINK_ALLOWED = STDLIB | {"numpy", "pymavlink", "mavsdk", "mavlink_px4", "offboard.link", "offboard.frames",
@@ -46,7 +54,7 @@ BASELINES_ALLOWED = {"numpy", "scipy", "qpsolvers", "casadi", "math", "dataclass
 METRICS_ALLOWED = {"numpy", "math", "__future__", "offboard.metrics"}
 SUMMARY_ALLOWED = STDLIB | {"offboard.atomic", "offboard.outcome", "offboard.summary"}
 ROUTE_ALLOWED = {"numpy", "numba", "math", "dataclasses", "typing", "__future__", "offboard.route",
-                 "offboard.geometry"}
+                 "offboard.geometry", "offboard.registry"}
 
 
 def imports_of(path: Path, package: str | None = None) -> set[str]:
@@ -109,6 +117,12 @@ def test_the_metrics_are_pure(path):
 def test_control_law_imports_only_numpy_numba_and_itself(path):
     bad = _bad(path, LAW_ALLOWED)
     assert not bad, f"{_ids(path)} imports {sorted(bad)} (the law: {sorted(LAW_ALLOWED)})"
+
+
+@pytest.mark.parametrize("path", sources("offboard/primitives"), ids=_ids)
+def test_the_primitives_are_pure(path):
+    bad = _bad(path, PRIMITIVES_ALLOWED)
+    assert not bad, f"{_ids(path)} imports {sorted(bad)} (the primitives: {sorted(PRIMITIVES_ALLOWED)})"
 
 
 @pytest.mark.parametrize("path", _neutral_files(), ids=_ids)

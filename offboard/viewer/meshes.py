@@ -14,6 +14,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..geometry import BOX, ELLIPSOID, PLANE  # noqa: F401  (the kind codes, re-exported: declared in their modules)
 from ..primitives.mesh import (  # noqa: F401  (the shapes, re-exported for the builders and the tests)
     CUBE,
     CUBE_FACES,
