@@ -18,7 +18,14 @@ from ..baselines.apf import apf_thrust
 from ..control import NonFiniteCommandError, RateCommand
 from ..control.envelope import envelope_reference
 from ..control.law import _env
+from ..registry import Registry
 from .controller import Controller
+
+# `--method` (docs/ARCHITECTURE.md, "How to add a control method"): name -> Controller class. Its
+# name must also be in baselines/gains.py METHODS (the CLI's choices and the batch spec's axis);
+# a name there and not here is "not implemented yet".
+CONTROLLERS: Registry = Registry("control method")
+CONTROLLERS.register("gyro", Controller)
 
 
 class BaselineController(Controller):
@@ -53,6 +60,7 @@ class BaselineController(Controller):
         return RateCommand(omega, float(u_dot), float(V), math.nan, g - g_d, g_d, float(clearance), float(activity))
 
 
+@CONTROLLERS.register("apf")
 class APFController(BaselineController):
     method = "apf"
 
@@ -60,6 +68,7 @@ class APFController(BaselineController):
         return apf_thrust(p, v, goal, self.params, self.obstacles, self.bgains, self.observer.d_hat_ned)
 
 
+@CONTROLLERS.register("cbf")
 class CBFController(BaselineController):
     method = "cbf"
     filter_on = True
@@ -80,6 +89,7 @@ class CBFController(BaselineController):
         return g_d, info["V"], info["clearance"]
 
 
+@CONTROLLERS.register("mpc")
 class MPCController(BaselineController):
     method = "mpc"
     solver = "qpoases"
@@ -108,9 +118,6 @@ class MPCController(BaselineController):
     def command(self, p_ned, v_ned, R_ned_frd, goal_ned, dt_s: float) -> RateCommand:
         self._dt = dt_s
         return super().command(p_ned, v_ned, R_ned_frd, goal_ned, dt_s)
-
-
-CONTROLLERS = {"gyro": Controller, "apf": APFController, "cbf": CBFController, "mpc": MPCController}
 
 
 def make_controller(method: str, vehicle, gains, obstacle_map, baseline_gains: dict | BaselineGains | None = None,

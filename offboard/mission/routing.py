@@ -8,15 +8,15 @@ import time
 import numpy as np
 
 from ..control import ObstacleSet
-from ..route import NoRouteError, Route, RouteParams, plan_route
+from ..route import DEFAULT_PLANNER, PLANNERS, NoRouteError, Route, RouteParams
 from .controller import fitted_margins
 
 BISECTIONS = 7          # margin scale found to 1/128 of the margin
 
 
-def _plan(obstacle_map, growth, pts, params, extra_points, avoid=()) -> Route:
+def _plan(obstacle_map, growth, pts, params, extra_points, avoid=(), planner: str = DEFAULT_PLANNER) -> Route:
     obs = ObstacleSet.from_map(obstacle_map, inflate_m=growth)
-    return plan_route(obstacle_map, obs, growth, pts[0], pts[1], params, extra_points, avoid)
+    return PLANNERS[planner](obstacle_map, obs, growth, pts[0], pts[1], params, extra_points, avoid)
 
 
 def plan_for(obstacle_map, margin_m: float, start_ned, goal_ned, params: RouteParams | None = None,

@@ -2,6 +2,7 @@
 from .follow import RouteFollower
 from .grid import VoxelGrid, build_grid, grid_extent
 from .planner import NoRouteError, Route, RouteParams, law_clearance, plan_route, segment_law_clearance
+from .registry import DEFAULT_PLANNER, PLANNERS
 
 __all__ = ["RouteFollower", "VoxelGrid", "build_grid", "grid_extent", "NoRouteError", "Route", "RouteParams",
-           "law_clearance", "plan_route", "segment_law_clearance"]
+           "law_clearance", "plan_route", "segment_law_clearance", "PLANNERS", "DEFAULT_PLANNER"]
