@@ -1,4 +1,5 @@
-"""Every file and module the docs name exists (README.md, docs/*.md, mavlink_px4/README.md).
+"""Every file and module the docs name exists (README.md, every .md under docs/ and tests/data/,
+mavlink_px4/README.md).
 
 Checked: backticked repository paths (`offboard/link/state.py`, `scripts/test.sh`,
 `configs/gains/*.yaml`: a glob needs one match; a `:line` or `::test` suffix is dropped),
@@ -19,7 +20,8 @@ import pytest
 
 from .conftest import REPO
 
-DOCS = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md")), REPO / "mavlink_px4" / "README.md"]
+DOCS = [REPO / "README.md", *sorted((REPO / "docs").rglob("*.md")), *sorted((REPO / "tests" / "data").rglob("*.md")),
+        REPO / "mavlink_px4" / "README.md"]
 ROOTS = ("offboard", "sim", "mavlink_px4", "benchmarks", "scripts", "tests", "configs", "docs", "packaging",
          ".ci")
 PACKAGES = ("offboard", "sim", "mavlink_px4", "benchmarks")
@@ -145,3 +147,10 @@ def test_the_contract_lists_the_law_commands_fields_as_they_are():
         assert m, f"CONTRACTS.md does not list {cls.__name__}'s fields"
         listed = [f.strip() for f in re.sub(r"\([^)]*\)", "", m.group(1)).split(",")]
         assert listed == [f.name for f in dataclasses.fields(cls)], (cls.__name__, listed)
+
+
+def test_every_markdown_file_of_the_docs_is_scanned():
+    """A doc added in a subfolder of docs/ is checked too (issue 19: every doc naming a path)."""
+    scanned = set(DOCS)
+    assert all(p in scanned for p in (REPO / "docs").rglob("*.md")), "docs/ has a .md file the scan misses"
+    assert REPO / "docs" / "ARCHITECTURE.md" in scanned
