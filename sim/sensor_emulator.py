@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import signal
 import socket
 import sys
@@ -117,9 +118,11 @@ def main(argv=None) -> int:
         rig.close()
         out = {"event": "exit", **counts, **rig.summary()}
         print(json.dumps(out), flush=True)
-        if a.summary:
-            from offboard.atomic import write_text_atomic
-            write_text_atomic(a.summary, json.dumps(out, indent=1))
+        if a.summary:                    # whole or not at all
+            tmp = f"{a.summary}.tmp{os.getpid()}"
+            with open(tmp, "w") as fh:
+                json.dump(out, fh, indent=1)
+            os.replace(tmp, a.summary)
     return 0
 
 
