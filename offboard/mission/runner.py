@@ -318,6 +318,7 @@ class Mission:
 
     def _sense(self, s) -> None:
         """The sensed map: the law, the margin checks and the follower fly on it from this tick."""
+        self.onboard.t_mission = self.mission_t()
         m = self.onboard.tick(s)
         if m is not None:
             self.map = m

@@ -29,6 +29,7 @@ class OnboardMap:
         self.extrude, self.band_m = bool(extrude), float(band_m)   # extrude: a planar sensor only
         self.camera_hfov_rad: float | None = None    # the depth camera's, from its frames
         self.keep_history = False      # keep every update's voxels and boxes (the viewer's record)
+        self.t_mission = math.nan      # the mission's clock at this tick (the runner sets it; the log's t)
         self.history: list = []        # (t vehicle s, p_ned, occupied voxel centres NED, boxes)
         self._t_next = -1e9
         self.counts = {"no_pose": 0, "frames": 0, "scans": 0, "updates": 0}
@@ -81,7 +82,7 @@ class OnboardMap:
         boxes = objects.fit(keys, self.vox.h, self.ground_z, extrude=self.extrude,
                             top_z_ned=float(s.p_ned[2]) - self.band_m)
         if self.keep_history:
-            self.history.append((t, np.array(s.p_ned, float), (keys + 0.5) * self.vox.h, boxes))
+            self.history.append((t, np.array(s.p_ned, float), (keys + 0.5) * self.vox.h, boxes, self.t_mission))
         self.max_boxes = max(self.max_boxes, len(boxes))
         self.counts["updates"] += 1
         m = self.base
@@ -91,9 +92,10 @@ class OnboardMap:
         return m
 
     def write_history(self, path) -> None:
-        """The record of every update (docs/SENSING.md "The record"): an .npz with t (U,), p_ned
-        (U, 3), voxels (V, 3) NED with voxel_update (V,), boxes' centre (B, 3), axes (B, 3, 3),
-        half (B, 3) with box_update (B,): what the law flew on, update by update."""
+        """The record of every update (docs/SENSING.md "The record"): an .npz with t (U,) vehicle
+        time, t_mission (U,) the log's t, p_ned (U, 3), voxels (V, 3) NED with voxel_update (V,),
+        boxes' centre (B, 3), axes (B, 3, 3), half (B, 3) with box_update (B,): what the law flew
+        on, update by update."""
         from ..atomic import atomic_path
         H = self.history
         t = np.array([h[0] for h in H], float)
@@ -106,7 +108,7 @@ class OnboardMap:
         bh = np.concatenate([b.half for b in B]) if B else np.zeros((0, 3))
         bu = np.concatenate([np.full(len(b), i) for i, b in enumerate(B)]) if B else np.zeros(0, int)
         with atomic_path(path) as tmp, open(tmp, "wb") as fh:
-            np.savez_compressed(fh, t=t, p_ned=p, voxels=vox.astype(np.float32), voxel_update=vu.astype(np.int32),
+            np.savez_compressed(fh, t=t, t_mission=np.array([h[4] for h in H], float), p_ned=p, voxels=vox.astype(np.float32), voxel_update=vu.astype(np.int32),
                                 box_center=bc, box_axes=ba, box_half=bh, box_update=bu.astype(np.int32),
                                 voxel_m=np.float64(self.vox.h))
 

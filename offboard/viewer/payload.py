@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import frames
+from .errors import ViewerError
 from .flightlog import FlightLog
 from .meshes import finite_bounds, obstacle_meshes
 from .scene import Scene
@@ -186,6 +187,53 @@ def panels_for(keys: set[str], scene: Scene, clearance_how: str, v_names: list[s
     return p
 
 
+SENSED_UPDATES_MAX = 150        # sensed-map updates drawn at most (evenly picked)
+SENSED_VOXELS_MAX = 1500        # voxels drawn per update at most (evenly picked)
+BOX_EDGES = ((0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4), (0, 4), (1, 5), (2, 6), (3, 7))
+
+
+def sensed_payload(record_path, frame: str | None) -> dict | None:
+    """What the sensors built, update by update (fly --sense --log: LOG.sensed.npz), in the map
+    frame: {"t": [...], "voxels": [[x, y, z per voxel, flat], ...], "boxes": [[x|None ...], ...]}
+    with the boxes as wire edges (None between them). None when there is no record."""
+    from pathlib import Path
+
+    from ..frames import ned_to_map
+    path = Path(record_path)
+    if not path.is_file():
+        return None
+    try:
+        d = np.load(path)
+        t = d["t_mission"]
+    except (OSError, ValueError, KeyError) as exc:
+        raise ViewerError(f"{path}: not a sensed-map record ({exc})") from None
+    fr = frame or "NED"
+    pick = np.unique(np.linspace(0, len(t) - 1, min(len(t), SENSED_UPDATES_MAX)).round().astype(int)) if len(t) else []
+    out = {"t": [], "voxels": [], "boxes": []}
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
+    for u in pick:
+        v = d["voxels"][d["voxel_update"] == u]
+        if len(v) > SENSED_VOXELS_MAX:
+            v = v[np.linspace(0, len(v) - 1, SENSED_VOXELS_MAX).round().astype(int)]
+        v = ned_to_map(np.asarray(v, float), fr) if len(v) else np.zeros((0, 3))
+        sel = d["box_update"] == u
+        xs, ys, zs = [], [], []
+        for c, A, h in zip(d["box_center"][sel], d["box_axes"][sel], d["box_half"][sel]):
+            corners = ned_to_map(c + (signs * h) @ A.T, fr)
+            for a, b in BOX_EDGES:
+                for q in (corners[a], corners[b]):
+                    xs.append(round(float(q[0]), 2))
+                    ys.append(round(float(q[1]), 2))
+                    zs.append(round(float(q[2]), 2))
+                xs.append(None)
+                ys.append(None)
+                zs.append(None)
+        out["t"].append(round(float(t[u]), 3))
+        out["voxels"].append([_dec(v[:, 0], 2), _dec(v[:, 1], 2), _dec(v[:, 2], 2)])
+        out["boxes"].append([xs, ys, zs])
+    return out
+
+
 def build_payload(log: FlightLog, m, scene: Scene, max_samples: int = DEFAULT_MAX_SAMPLES) -> dict:
     t = log.num["t"]
     p_full = log.p_map
@@ -262,7 +310,17 @@ def build_payload(log: FlightLog, m, scene: Scene, max_samples: int = DEFAULT_MA
         "cats": cats,
         "runs": band_runs,
         "panels": panels_for(set(s), scene, clr_how, v_names, v_log, bool(cats), thrust_key, torque),
+        "sensed": _sensed_for(log, scene),
     }
+
+
+def _sensed_for(log: FlightLog, scene: Scene):
+    """The sensed-map record beside a log file (LOG.sensed.npz), if any."""
+    from pathlib import Path
+    src = Path(str(log.source))
+    if src.suffix != ".csv":
+        return None
+    return sensed_payload(str(src.with_suffix("")) + ".sensed.npz", scene.frame)
 
 
 LIVE_KEYS = ("t", "x", "y", "z", "speed", "clearance", "dist", "V1", "wx_sp", "wy_sp", "wz_sp",

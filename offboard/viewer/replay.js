@@ -98,6 +98,14 @@
       TR.subgoal = out.length;
       out.push(pointTrace("the law's goal (subgoal)", null, "#17becf", "circle-open", 6));
     }
+    if (D.sensed && D.sensed.t.length) {       // what the sensors built (fly --sense): the update at the cursor
+      TR.sensedVox = out.length;
+      out.push({ type: "scatter3d", mode: "markers", name: "sensed voxels", x: [], y: [], z: [],
+                 marker: { size: 2, color: "#8c564b", opacity: 0.6 }, hoverinfo: "name" });
+      TR.sensedBox = out.length;
+      out.push({ type: "scatter3d", mode: "lines", name: "sensed map (what the law flew on)", x: [], y: [], z: [],
+                 line: { width: 2, color: "#d62728" }, hoverinfo: "name" });
+    }
     TR.start = out.length; out.push(pointTrace("start", M.start, "#111111", "square", 5));
     TR.goal = out.length; out.push(pointTrace("goal", M.goal, "#d62728", "diamond", 7));
     const ir = M.t_reached != null && n() ? nearest(M.t_reached) : -1;
@@ -237,6 +245,13 @@
       Plotly.restyle(g3, { x: [ok ? [g[0]] : []], y: [ok ? [g[1]] : []], z: [ok ? [g[2]] : []] }, [TR.subgoal]);
     }
     const t = n() ? S.t[st.idx] : 0;
+    if (TR.sensedVox !== undefined) {
+      const ts = D.sensed.t;
+      let u = 0;
+      while (u + 1 < ts.length && ts[u + 1] <= t) u++;
+      const v = D.sensed.voxels[u], b = D.sensed.boxes[u];
+      Plotly.restyle(g3, { x: [v[0], b[0]], y: [v[1], b[1]], z: [v[2], b[2]] }, [TR.sensedVox, TR.sensedBox]);
+    }
     Plotly.relayout(g2, { "shapes[0].x0": t, "shapes[0].x1": t });
     readout();
   }

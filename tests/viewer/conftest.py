@@ -47,6 +47,17 @@ def _fly_quickstart(out: Path) -> None:
     assert r.returncode == 0, r.stderr[-3000:]
 
 
+def _fly_sensed(out: Path) -> None:
+    cmd = [sys.executable, "-m", "offboard", "fly", "--scenario", str(CONFIGS / "scenarios" / "forest.yaml"),
+           "--sense", "range", "--summary", str(out / "sensed_summary.json"), "--log", str(out / "sensed_log.csv"),
+           "--quiet"]
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=240)
+    assert r.returncode == 0, r.stderr[-3000:]
+    r = subprocess.run([sys.executable, "-m", "offboard", "view", str(out / "sensed_log.csv"), "--out",
+                        str(out / "sensed.html")], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr[-3000:]
+
+
 def _reproduce_debris(out: Path) -> None:
     from offboard.reproduce import main
     assert main(["--out", str(out), "--scenario", str(CONFIGS / "scenarios" / "debris.yaml")]) == 0
@@ -57,6 +68,12 @@ def quickstart(tmp_path_factory) -> dict:
     d = _once(tmp_path_factory, "quickstart", _fly_quickstart)
     return {"dir": d, "log": d / "forest_log.csv", "summary": d / "forest_summary.json",
             "replay": d / "replay.html", "doc": FlightSummary.read((d / "forest_summary.json")).to_json_dict()}
+
+
+@pytest.fixture(scope="session")
+def sensed(tmp_path_factory) -> dict:
+    d = _once(tmp_path_factory, "sensed", _fly_sensed)
+    return {"dir": d, "log": d / "sensed_log.csv", "record": d / "sensed_log.sensed.npz", "replay": d / "sensed.html"}
 
 
 @pytest.fixture(scope="session")

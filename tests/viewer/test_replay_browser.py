@@ -106,3 +106,26 @@ def test_debris_replay_in_chromium(debris, chromium_page):
                            arg=first.tolist(), timeout=30_000)
     page.click("#play")
     assert page.errors == []
+
+
+def test_sensed_map_replay_in_chromium(sensed, chromium_page):
+    """fly --sense --log writes LOG.sensed.npz; the replay draws the voxels and boxes of the
+    update at the cursor: little or nothing at the start, the sensed forest at the end."""
+    import numpy as np
+    rec = np.load(sensed["record"])
+    assert len(rec["t_mission"]) > 50 and len(rec["box_update"]) > 0
+    page = chromium_page
+    _open(page, sensed["replay"])
+    assert page.errors == []
+    count = ("() => { const d = document.getElementById('scene3d').data, T = window.replay.traces;"
+             " return [d[T.sensedVox].x.length, d[T.sensedBox].x.length]; }")
+    page.focus("#slider")
+    page.keyboard.press("End")
+    page.wait_for_function(f"() => ({count})()[0] > 20", timeout=10_000)
+    vox_end, box_end = page.evaluate(count)
+    last = int(rec["box_update"].max())
+    n_boxes = int((rec["box_update"] == last).sum())          # each box: 12 edges of 2 points and a gap
+    assert n_boxes > 0 and box_end == 36 * n_boxes, (box_end, n_boxes)
+    page.keyboard.press("Home")
+    page.wait_for_function(f"(n) => ({count})()[0] < n", arg=vox_end, timeout=10_000)
+    assert page.errors == []
