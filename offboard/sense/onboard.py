@@ -15,6 +15,7 @@ from . import objects, points as pts
 from .voxmap import VoxelMap
 
 GROUND_BAND_M = 0.25     # returns this close to the known ground are the ground (the map has it already)
+MIN_RETURN_M = 0.2       # a return nearer the sensor than this (or its own minimum) is no obstacle
 
 
 class OnboardMap:
@@ -32,12 +33,23 @@ class OnboardMap:
         self.t_mission = math.nan      # the mission's clock at this tick (the runner sets it; the log's t)
         self.history: list = []        # (t vehicle s, p_ned, occupied voxel centres NED, boxes)
         self._t_next = -1e9
-        self.counts = {"no_pose": 0, "frames": 0, "scans": 0, "updates": 0}
+        self.counts = {"no_pose": 0, "frames": 0, "scans": 0, "updates": 0, "rejected_points": 0}
         self.update_ms: list = []
         self.max_boxes = 0
         gz = getattr(base_map, "ground_z_ned", None)
         self.ground_z = None if gz is None else float(gz)
         self.counts["ground_returns"] = 0
+
+    def _valid(self, origin: np.ndarray, p: np.ndarray, min_m: float) -> np.ndarray:
+        """The returns that can be obstacles: finite, and at least max(MIN_RETURN_M, the sensor's
+        own minimum) from the sensor (a bad driver's 0 m is never an obstacle at the vehicle)."""
+        p = np.asarray(p, float).reshape(-1, 3)
+        if not len(p):
+            return p
+        r = np.linalg.norm(p - origin, axis=1)
+        keep = np.all(np.isfinite(p), axis=1) & (r >= max(MIN_RETURN_M, float(min_m) if math.isfinite(min_m) else 0.0))
+        self.counts["rejected_points"] += int((~keep).sum())
+        return p[keep]
 
     def _off_ground(self, p: np.ndarray) -> np.ndarray:
         if self.ground_z is None or not len(p):
@@ -64,13 +76,15 @@ class OnboardMap:
             tv = self.poses.vehicle_time(x.t_s)     # the map keeps vehicle time
             if kind == "depth":
                 self.camera_hfov_rad = 2.0 * math.atan(0.5 * x.depth_mm.shape[1] / x.fx)
-                p_hit = pts.depth_points(x, *pose)
+                p_hit = self._valid(pose[0], pts.depth_points(x, *pose), x.min_m)
                 self.vox.carve(pose[0], p_hit, tv, stop_short_m=self.vox.h)
                 self.vox.insert(self._off_ground(p_hit), tv)
                 self.counts["frames"] += 1
             else:
                 origin, hits, free = pts.planar_rays(x, *pose)
-                self.vox.carve(origin, np.vstack([hits, free]), tv, stop_short_m=self.vox.h)
+                hits = self._valid(origin, hits, x.min_m)
+                self.vox.carve(origin, np.vstack([hits, self._valid(origin, free, x.min_m)]), tv,
+                               stop_short_m=self.vox.h)
                 self.vox.insert(self._off_ground(hits), tv)
                 self.counts["scans"] += 1
         if t < self._t_next:

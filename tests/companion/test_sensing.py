@@ -145,3 +145,40 @@ def test_a_forest_flown_with_no_map_on_the_range_sensor(tmp_path):
     assert s["sim"]["sensing"]["sent"]["planar"] > 100 and s["sensing"]["scans"] > 100
     assert s["sensing"]["stream"]["bad"] == 0 and s["sensing"]["max_boxes"] > 0
     assert math.isfinite(s["min_clearance"]) and s["min_clearance"] > 0.25
+
+
+def test_bad_sensor_input_is_dropped_counted_and_never_an_obstacle_at_the_vehicle():
+    from types import SimpleNamespace
+
+    from offboard.config.maps import empty_map
+    from offboard.sense.onboard import OnboardMap
+    st = SensorStream()
+    try:
+        ob = OnboardMap(st, empty_map("NED").with_ground_default(9.81), every_s=0.0)
+        mav = adapter.encoder(1, 158)
+        state = lambda t: SimpleNamespace(has_position=True, has_attitude=True, t_pos_vehicle=t,  # noqa: E731
+                                          p_ned=np.array([0.0, 0.0, -2.0]), q_wxyz=np.array([1.0, 0.0, 0.0, 0.0]))
+        for k in range(5):                                       # poses at 1.00-1.04 s
+            ob.poses.add(1.0 + 0.01 * k, np.array([0.0, 0.0, -2.0]), np.array([1.0, 0.0, 0.0, 0.0]))
+        zero = od.encode(np.full(72, 0.0), 5.0, 0.0, 0.0, 12.0, 1_010_000)   # a driver saying 0 m, min 0
+        _send(st.port, bytes(zero.pack(mav)))
+        stale = wire.encode_depth(0, 100_000, 8.0, 8.0, 8.0, 6.0, 0.2, 10.0, np.full((12, 16), 3000, np.uint16))
+        _send(st.port, stale)                                    # captured 0.9 s before any pose: no pose
+        img = np.full((12, 16), 1, np.uint16)                    # 1 mm everywhere: below its 0.2 m minimum
+        _send(st.port, wire.encode_depth(1, 1_020_000, 8.0, 8.0, 8.0, 6.0, 0.2, 10.0, img))
+        glob = od.encode(np.full(72, 3.0), 5.0, 0.0, 0.2, 12.0, 1_030_000, frame=mavlink.MAV_FRAME_GLOBAL)
+        _send(st.port, bytes(glob.pack(mav)))                   # a frame it does not know
+        _send(st.port, bytes(zero.pack(mav)))                   # out of order (the same capture again)
+        _send(st.port, b"\xfd\x00garbage")
+        t_end = time.monotonic() + 2.0
+        while time.monotonic() < t_end and sum(st.counts.values()) < 6:
+            ob.tick(state(1.04))
+            time.sleep(0.01)
+        ob.tick(state(1.04))
+        c = st.counts
+        assert (c["planar"], c["depth"], c["wrong_frame"], c["out_of_order"], c["bad"]) == (1, 2, 1, 1, 1), c
+        assert ob.counts["no_pose"] == 1 and ob.counts["rejected_points"] > 0, ob.counts
+        near = ob.vox.occupied(1.04, np.zeros(3), 1.0)
+        assert len(near) == 0                                    # nothing at the vehicle
+    finally:
+        st.close()
