@@ -182,3 +182,22 @@ def test_bad_sensor_input_is_dropped_counted_and_never_an_obstacle_at_the_vehicl
         assert len(near) == 0                                    # nothing at the vehicle
     finally:
         st.close()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scene,sense", [("thin_pole", "depth"), ("edge_on_wall", "range")])
+def test_what_a_sensor_barely_sees_is_seen_and_nothing_is_hit(tmp_path, scene, sense):
+    """A 5 cm pole (a quarter of a voxel) on the straight line, and a 5 cm wall seen edge-on: the
+    on-board map holds them 6 m out (its window) and the vehicle passes clear, judged on the
+    simulator's truth (docs/SENSING.md, "At the sensors' limits")."""
+    from offboard.batch.runners import _truth_min_clearance
+    summary, log, truth = tmp_path / "s.json", tmp_path / "log.csv", tmp_path / "truth.csv"
+    r = subprocess.run([sys.executable, "-m", "offboard", "fly", "--scenario", scene, "--sense", sense,
+                        "--estimator", "px4_sih", "--quiet", "--summary", str(summary), "--log", str(log),
+                        "--sim-truth-log", str(truth)], capture_output=True, text=True, timeout=300, cwd=REPO)
+    assert "Traceback" not in r.stderr, r.stderr[-2000:]
+    s = FlightSummary.read(summary).to_json_dict()
+    assert s["outcome"] == "reached" and s["collisions"] == 0 and s["sim"]["collisions"] == 0, s["reason"]
+    assert _truth_min_clearance(truth, 0.25) > 0.25 + 0.5       # the body clear by the estimator's margin
+    rec = np.load(tmp_path / "log.sensed.npz")
+    assert len(rec["box_update"]) > 0 and s["sensing"]["max_boxes"] >= 1
