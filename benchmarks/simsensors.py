@@ -52,5 +52,26 @@ def bench_sensors(n_poses: int = 40) -> dict:
     return out
 
 
+def write_frames(path: str, n: int = 30) -> None:
+    """A depth camera's frames along a straight flight through the 1,000-obstacle world (the
+    companion's map update is timed on them: benchmarks/sensors.py)."""
+    import math
+
+    from offboard import raycast
+    from sim.sensors import DepthCamera, Sensor
+    cam = DepthCamera()
+    s = Sensor(cam, raycast.Scene(world()))
+    fx = (cam.width / 2.0) / math.tan(math.radians(cam.hfov_deg) / 2.0)
+    fy = (cam.height / 2.0) / math.tan(math.radians(cam.vfov_deg) / 2.0)
+    P = np.array([[-30.0 + 2.0 * 0.0667 * k * 15, -5.0, -1.5] for k in range(n)])   # 2 m/s at 15 Hz
+    imgs = np.stack([s.measure(p, np.eye(3)) for p in P])
+    np.savez(path, depth_mm=imgs, p_ned=P, fx=fx, fy=fy, cx=cam.width / 2.0, cy=cam.height / 2.0,
+             min_m=cam.min_m, max_m=cam.max_m)
+
+
 if __name__ == "__main__":
-    print(json.dumps(bench_sensors()))
+    import sys
+    if len(sys.argv) > 2 and sys.argv[1] == "--frames":
+        write_frames(sys.argv[2])
+    else:
+        print(json.dumps(bench_sensors()))

@@ -697,6 +697,8 @@ class Mission:
         if self.done:
             return
         self.clock.send(sp)
+        if self.onboard is not None:
+            self.onboard.sent()
         r = self.report
         r.setpoints_sent += 1
         r.rate_saturated_ticks += int(sp.rate_saturated)

@@ -108,16 +108,22 @@ def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: 
     open_prev: list = []
     for s0 in range(0, nk, step):     # NED: the first slab is the highest
         sub = occ3[:, :, s0:s0 + step]
-        got = _slab_rectangles(sub.any(axis=2), k0[:2], h)
+        occ2 = sub.any(axis=2)
+        got = _slab_rectangles(occ2, k0[:2], h)
         cur = []
         if got:
             rects, lab = got
-            # each component's highest and lowest occupied voxel in this slab
-            present = [set(np.unique(lab[sub[:, :, q]]).tolist()) for q in range(sub.shape[2])]
+            # each component's highest and lowest occupied voxel in this slab (per cell: the first
+            # and last occupied layer; per component: their min and max)
+            nz = sub.shape[2]
+            k_first = np.where(occ2, np.argmax(sub, axis=2), nz)
+            k_last = np.where(occ2, nz - 1 - np.argmax(sub[:, :, ::-1], axis=2), -1)
+            labels = np.arange(1, int(lab.max()) + 1)
+            tops = ndimage.minimum(k_first, lab, labels)
+            bots = ndimage.maximum(k_last, lab, labels)
             for rect in rects:
                 c = rect[4][0]
-                ks = [q for q in range(sub.shape[2]) if c in present[q]]
-                kt, kb = int(k0[2] + s0 + min(ks)), int(k0[2] + s0 + max(ks))
+                kt, kb = int(k0[2] + s0 + tops[c - 1]), int(k0[2] + s0 + bots[c - 1])
                 st = next((x for x in open_prev if x[4] and _same_footprint(x[0], rect, h)), None)
                 if st is not None:
                     st[4] = False                      # one rectangle per stack per slab
@@ -150,6 +156,12 @@ def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: 
 
 def _union(a, b):
     """The rectangle with a's axes covering a and b (footprints that agree within a voxel)."""
+    if a[1] == (1.0, 0.0) and b[1] == (1.0, 0.0):        # both axis-aligned (most): min and max
+        n0 = min(a[0][0] - a[2][0], b[0][0] - b[2][0])
+        n1 = max(a[0][0] + a[2][0], b[0][0] + b[2][0])
+        e0 = min(a[0][1] - a[2][1], b[0][1] - b[2][1])
+        e1 = max(a[0][1] + a[2][1], b[0][1] + b[2][1])
+        return ((0.5 * (n0 + n1), 0.5 * (e0 + e1)), (1.0, 0.0), (0.5 * (n1 - n0), 0.5 * (e1 - e0)), None, a[4])
     ux, uy = float(a[1][0]), float(a[1][1])
     lo_u = lo_w = math.inf
     hi_u = hi_w = -math.inf

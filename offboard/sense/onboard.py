@@ -19,7 +19,7 @@ MIN_RETURN_M = 0.2       # a return nearer the sensor than this (or its own mini
 
 
 class OnboardMap:
-    def __init__(self, stream, base_map, voxel_m: float = 0.2, radius_m: float = 6.0, every_s: float = 0.2,
+    def __init__(self, stream, base_map, voxel_m: float = 0.2, radius_m: float = 6.0, every_s: float = 0.5,
                  extrude: bool = False, band_m: float = 3.0, host_clock: bool = False):
         self.stream, self.base = stream, base_map
         self.vox = VoxelMap(voxel_m)
@@ -35,6 +35,8 @@ class OnboardMap:
         self._t_next = -1e9
         self.counts = {"no_pose": 0, "frames": 0, "scans": 0, "updates": 0, "rejected_points": 0}
         self.update_ms: list = []
+        self.t_read = None             # perf_counter when this tick read new returns (None: none)
+        self.to_setpoint_ms: list = []  # from reading returns to sending the setpoint computed on them
         self.max_boxes = 0
         gz = getattr(base_map, "ground_z_ned", None)
         self.ground_z = None if gz is None else float(gz)
@@ -68,6 +70,7 @@ class OnboardMap:
         self.poses.add(time.monotonic() if self.host_clock else t, s.p_ned, s.q_wxyz, t)
         w0 = time.perf_counter()
         self.vox.recentre(s.p_ned)
+        fresh = 0
         for kind, x in self.stream.poll():
             pose = self.poses.at(x.t_s)
             if pose is None or not pts.valid_pose(*pose):
@@ -80,6 +83,7 @@ class OnboardMap:
                 self.vox.carve(pose[0], p_hit, tv, stop_short_m=self.vox.h)
                 self.vox.insert(self._off_ground(p_hit), tv)
                 self.counts["frames"] += 1
+                fresh += 1
             else:
                 origin, hits, free = pts.planar_rays(x, *pose)
                 hits = self._valid(origin, hits, x.min_m)
@@ -87,8 +91,13 @@ class OnboardMap:
                                stop_short_m=self.vox.h)
                 self.vox.insert(self._off_ground(hits), tv)
                 self.counts["scans"] += 1
-        if t < self._t_next:
+                fresh += 1
+        # the law's map is refit in the tick new returns arrive (so a frame reaches the setpoint
+        # of the tick that read it), and at least every `every_s` (decay, the vehicle's moves)
+        if not fresh and t < self._t_next:
+            self.t_read = None
             return None
+        self.t_read = w0 if fresh else None
         if self.counts["updates"] % 50 == 0:
             self.vox.forget(t)
         self._t_next = t + self.every_s
@@ -122,7 +131,8 @@ class OnboardMap:
         bh = np.concatenate([b.half for b in B]) if B else np.zeros((0, 3))
         bu = np.concatenate([np.full(len(b), i) for i, b in enumerate(B)]) if B else np.zeros(0, int)
         with atomic_path(path) as tmp, open(tmp, "wb") as fh:
-            np.savez_compressed(fh, t=t, t_mission=np.array([h[4] for h in H], float), p_ned=p, voxels=vox.astype(np.float32), voxel_update=vu.astype(np.int32),
+            np.savez_compressed(fh, t=t, t_mission=np.array([h[4] for h in H], float), p_ned=p,
+                                voxels=vox.astype(np.float32), voxel_update=vu.astype(np.int32),
                                 box_center=bc, box_axes=ba, box_half=bh, box_update=bu.astype(np.int32),
                                 voxel_m=np.float64(self.vox.h))
 
@@ -131,4 +141,18 @@ class OnboardMap:
         return {**self.counts, "stream": dict(self.stream.counts), "voxels": self.vox.count,
                 "outside_window": self.vox.outside,
                 "max_boxes": self.max_boxes, "update_ms_p50": round(float(np.median(u)), 3),
-                "update_ms_p99": round(float(np.percentile(u, 99)), 3)}
+                "update_ms_p99": round(float(np.percentile(u, 99)), 3),
+                **_pcts("to_setpoint_ms", self.to_setpoint_ms)}
+
+    def sent(self) -> None:
+        """The setpoint computed on this tick's map has gone (the runner calls it after sending)."""
+        if self.t_read is not None:
+            self.to_setpoint_ms.append(1e3 * (time.perf_counter() - self.t_read))
+            self.t_read = None
+
+
+def _pcts(name: str, xs: list) -> dict:
+    if not xs:
+        return {f"{name}_p50": None, f"{name}_p99": None}
+    a = np.asarray(xs, float)
+    return {f"{name}_p50": round(float(np.median(a)), 3), f"{name}_p99": round(float(np.percentile(a, 99)), 3)}
