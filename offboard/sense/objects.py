@@ -156,7 +156,7 @@ def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: 
 
 def _union(a, b):
     """The rectangle with a's axes covering a and b (footprints that agree within a voxel)."""
-    if a[1] == (1.0, 0.0) and b[1] == (1.0, 0.0):        # both axis-aligned (most): min and max
+    if isinstance(a[1], tuple) and isinstance(b[1], tuple):   # both axis-aligned (most): min and max
         n0 = min(a[0][0] - a[2][0], b[0][0] - b[2][0])
         n1 = max(a[0][0] + a[2][0], b[0][0] + b[2][0])
         e0 = min(a[0][1] - a[2][1], b[0][1] - b[2][1])
