@@ -37,6 +37,12 @@ def write_atomic(path: str | Path, write: Callable, newline: str | None = None) 
         write(fh)
 
 
+def write_binary_atomic(path: str | Path, write: Callable) -> None:
+    """`write(fh)` to a binary file that replaces `path` only once complete (e.g. numpy's .npz)."""
+    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+        write(fh)
+
+
 def write_text_atomic(path: str | Path, text: str) -> int:
     """Returns the size written, bytes."""
     write_atomic(path, lambda fh: fh.write(text))

@@ -119,7 +119,7 @@ class OnboardMap:
         time, t_mission (U,) the log's t, p_ned (U, 3), voxels (V, 3) NED with voxel_update (V,),
         boxes' centre (B, 3), axes (B, 3, 3), half (B, 3) with box_update (B,): what the law flew
         on, update by update."""
-        from ..atomic import atomic_path
+        from ..atomic import write_binary_atomic
         H = self.history
         t = np.array([h[0] for h in H], float)
         p = np.array([h[1] for h in H], float).reshape(-1, 3)
@@ -130,11 +130,10 @@ class OnboardMap:
         ba = np.concatenate([b.axes for b in B]) if B else np.zeros((0, 3, 3))
         bh = np.concatenate([b.half for b in B]) if B else np.zeros((0, 3))
         bu = np.concatenate([np.full(len(b), i) for i, b in enumerate(B)]) if B else np.zeros(0, int)
-        with atomic_path(path) as tmp, open(tmp, "wb") as fh:
-            np.savez_compressed(fh, t=t, t_mission=np.array([h[4] for h in H], float), p_ned=p,
-                                voxels=vox.astype(np.float32), voxel_update=vu.astype(np.int32),
-                                box_center=bc, box_axes=ba, box_half=bh, box_update=bu.astype(np.int32),
-                                voxel_m=np.float64(self.vox.h))
+        write_binary_atomic(path, lambda fh: np.savez_compressed(
+            fh, t=t, t_mission=np.array([h[4] for h in H], float), p_ned=p, voxels=vox.astype(np.float32),
+            voxel_update=vu.astype(np.int32), box_center=bc, box_axes=ba, box_half=bh,
+            box_update=bu.astype(np.int32), voxel_m=np.float64(self.vox.h)))
 
     def summary(self) -> dict:
         u = np.array(self.update_ms) if self.update_ms else np.zeros(1)
