@@ -47,6 +47,7 @@ def _dist(a, b) -> float:
     return math.sqrt(x * x + y * y + z * z)
 
 
+LOW_START_M = 0.5          # a flight that starts lower than this above the ground climbs first
 FACE_VELOCITY_MPS = 0.5    # sensing with a camera: above this speed the nose follows the velocity
 CAMERA_YAW_RATE_RADPS = 1.0   # sensing with a camera: the nose turns this fast (the gains' 0.5 left a
 #                               trunk 54 deg off the nose while the vehicle flew at it)
@@ -608,7 +609,12 @@ class Mission:
             self._request_hold()
 
     def _choose_target(self, s) -> None:
-        on_ground = (not s.armed) or s.landed_state == LANDED_ON_GROUND
+        h = self._height(s)
+        # on the ground also when the estimate is at it or near it before the land detector says so
+        # (a failsafe descent the restarted daemon finds: a goto from there, straight to FLY, touched
+        # the ground on the way and was a "ground contact"): such a start climbs first
+        on_ground = ((not s.armed) or s.landed_state == LANDED_ON_GROUND
+                     or (h is not None and h < LOW_START_M))
         self._needs_climb = on_ground
         if on_ground:
             if self.cfg.start_ned is not None:
