@@ -26,6 +26,7 @@ class Outcome(str, Enum):
     PREFLIGHT_REFUSED = "preflight_refused"   # PX4's parameters make offboard flight unsafe: nothing sent
     CRASHED = "crashed"                  # disarmed while airborne, or touched the ground in flight
     STALLED = "stalled"                  # no progress toward the goal, and replanning did not help: Hold
+    ENVELOPE = "envelope_exceeded"       # the law's rates saturated near a surface for envelope_abort_s: Hold
     # a batch row's only (never a command's exit): the batch runner's verdict on the whole flight
     COLLISION = "collision"              # the simulator's truth touched an obstacle (over the flight's own outcome)
     FLY_FAILED = "fly_failed"            # the mavlink runner's `offboard fly` wrote no summary
@@ -41,7 +42,7 @@ EXIT_CODES = {
     Outcome.REFUSED: 4, Outcome.CLEARANCE: 5, Outcome.STALE: 6, Outcome.PILOT_OVERRIDE: 7,
     Outcome.LINK_LOST: 8, Outcome.TIMEOUT: 9, Outcome.LAW_FAULT: 10, Outcome.SIM_FAILED: 11,
     Outcome.CLIMB_TIMEOUT: 12, Outcome.NO_ROUTE: 13, Outcome.PREFLIGHT_REFUSED: 14, Outcome.CRASHED: 15,
-    Outcome.STALLED: 16,
+    Outcome.STALLED: 16, Outcome.ENVELOPE: 17,
     Outcome.INTERRUPTED: 130,
 }
 

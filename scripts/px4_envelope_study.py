@@ -89,6 +89,7 @@ def main(argv=None) -> int:
         "flights": len(rows), "reached": len(ok),
         "margin_aborts": sum(r.get("outcome") == "clearance_below_margin" for r in rows),
         "crashed": sum(r.get("outcome") == "crashed" for r in rows),
+        "envelope_handovers": sum(r.get("outcome") == "envelope_exceeded" for r in rows),
         "saturated_flights": sum((r.get("rate_saturated_ticks") or 0) > 0 for r in flown),
         "truth_min_clearance_m": min((r["truth_min_clearance_m"] for r in flown if r.get("truth_min_clearance_m") is not None), default=None),
         "truth_lowest_height_m": min((r["truth_lowest_height_m"] for r in flown if r.get("truth_lowest_height_m") is not None), default=None),

@@ -49,6 +49,10 @@ GAINS = Table("gains", "A gains file: the control law's gains (configs/gains/*.y
     _g("stall_window_s", "s", "companion: a stall is less than stall_progress_m of progress in this long", 8.0,
        gt=True),
     _g("stall_progress_m", "m", "companion: the least progress toward the goal in stall_window_s", 0.5),
+    _g("envelope_abort_s", "s", "companion: rates saturated this long within envelope_abort_band_m of a grown "
+       "surface hand the vehicle to Hold (0: never)", 0.1),
+    _g("envelope_abort_band_m", "m", "companion: the band outside the grown surfaces where envelope_abort_s "
+       "applies", 0.15),
 ))
 
 Gains = GAINS.dataclass("Gains", __name__)

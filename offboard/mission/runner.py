@@ -141,6 +141,7 @@ class Mission:
         self._pending_outcome: tuple[Outcome, str] | None = None
         self._last_tick = None
         self._neutral = False
+        self._sat_near_since: float | None = None   # rates saturated near a surface since (mission s)
         self._needs_climb = False
         self._interrupt: str | None = None
         self._held_since: float | None = None   # dwell timer of the climb / goal criteria
@@ -647,6 +648,25 @@ class Mission:
                     return self.margin + min([float("inf"), *c_cyl, *c_sph, *c_pr])
         return float(self.map.clearance_ned(s.p_ned))
 
+    def _watch_envelope(self, s, sp, tick) -> None:
+        """Hold when the law's rates stay saturated within envelope_abort_band_m of a grown surface
+        for envelope_abort_s. There the law's obstacle terms grow as 1/d (and faster in their
+        derivatives): on real PX4 such a burst rolled the vehicle past 45 deg and down to the ground
+        before the margin check fired (docs/ENVELOPE.md, section 7). PX4's Hold brakes from the
+        tilt it has; the law would have gone on asking for more."""
+        g = self.ctl.gains
+        near = (tick is not None and sp.rate_saturated and self.phase in (FLY, AT_GOAL)
+                and tick.cmd.clearance < g.envelope_abort_band_m)
+        if not near or g.envelope_abort_s <= 0.0:
+            self._sat_near_since = None
+            return
+        t = self.mission_t()
+        if self._sat_near_since is None:
+            self._sat_near_since = t
+        if t - self._sat_near_since >= g.envelope_abort_s - 1e-9 and not self._hold_requested:
+            self._abort_with_hold(Outcome.ENVELOPE, f"rates saturated for {t - self._sat_near_since:.2f} s "
+                                  f"{tick.cmd.clearance:.2f} m from a grown surface: {self._which(s)}")
+
     def _what_to_send(self, s) -> str:
         """'law', 'neutral' or 'none'. Outside OFFBOARD, lockstep still ticks the clock."""
         if self.phase in LAW_PHASES:
@@ -708,6 +728,7 @@ class Mission:
         r = self.report
         r.setpoints_sent += 1
         r.rate_saturated_ticks += int(sp.rate_saturated)
+        self._watch_envelope(s, sp, tick if what == "law" else None)
         if self.phase in (CLIMB, FLY, AT_GOAL) and s.has_attitude:
             r.max_tilt_deg = max(r.max_tilt_deg, tilt_deg(s.q_wxyz))
             if what == "law" and tick is not None and tick.cmd.envelope > 1e-3:

@@ -108,3 +108,33 @@ def test_grid_forest_margin_follows_the_telemetry(tmp_path):
     rc, s, rows, err = fly(tmp_path, "--map", str(world), "--estimator", "off", quiet=False)
     assert "safety margin 0.25 m" in err and s["safety_margin_m"] == 0.25
     assert rc == 0 and s["reached"] and s["sim"]["collisions"] == 0, s.get("reason")
+
+
+@pytest.mark.slow
+def test_rates_saturated_near_a_surface_hand_over_to_hold(tmp_path):
+    """The envelope hand-over (docs/ENVELOPE.md, section 7). A vehicle file whose rate limit is
+    0.5 rad/s saturates the law's rates from 0.19 m of the 2 m gap's grown edges onward; with the
+    band widened to 1 m the companion hands the vehicle to Hold within envelope_abort_s of the first
+    such run of ticks (exit 17), the truth touches nothing; with the hand-over off (0 s) the same
+    flight reaches the goal, saturated for longer."""
+    slow = tmp_path / "slow.yaml"
+    slow.write_text((CONFIGS / "vehicles" / "px4_sih_quadx.yaml").read_text().replace(
+        "rate_max_radps: [3.84, 3.84, 3.49]", "rate_max_radps: [0.5, 0.5, 0.5]"))
+    assert "[0.5, 0.5, 0.5]" in slow.read_text()
+    base = (CONFIGS / "gains" / "sih_rate.yaml").read_text()
+    wide, off = tmp_path / "wide.yaml", tmp_path / "off.yaml"
+    wide.write_text(base + "\nenvelope_abort_band_m: 1.0\n")
+    off.write_text(base + "\nenvelope_abort_band_m: 1.0\nenvelope_abort_s: 0.0\n")
+    args = ["--scenario", "wall_gap", "--vehicle", str(slow), "--lockstep"]
+    (tmp_path / "wide").mkdir()
+    (tmp_path / "off").mkdir()
+    rc, s, rows, _ = fly(tmp_path / "wide", *args, "--gains", str(wide))
+    assert rc == 17 and s["outcome"] == "envelope_exceeded", (rc, s["outcome"], s["reason"])
+    assert "rates saturated for 0.1" in s["reason"] and "from a grown surface" in s["reason"], s["reason"]
+    assert s["hold_confirmed"] is True and s["sim"]["collisions"] == 0, s
+    held_ticks = s["rate_saturated_ticks"]
+    _, _, mode = truth_arrays(rows)
+    assert mode[-1] == "AUTO.LOITER", mode[-1]
+    rc, s, _, _ = fly(tmp_path / "off", *args, "--gains", str(off))
+    assert rc == 0 and s["outcome"] == "reached", (s["outcome"], s["reason"])
+    assert s["rate_saturated_ticks"] > held_ticks, (s["rate_saturated_ticks"], held_ticks)
