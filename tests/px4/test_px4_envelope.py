@@ -4,8 +4,8 @@ tilted past MPC_TILTMAX_AIR, no rate-saturated setpoint). The bundled simulator 
 scenes in tests/envelope/; scripts/px4_envelope_study.py flies many more, on demand.
 
 The gap here is 2.5 m (0.5 m either side of its centre line once grown). The 2 m gap leaves 0.25 m,
-less than EKF2's own creep on SIH: on real PX4 it ends in a rate burst at the grown edge about once
-in seven flights (docs/ENVELOPE.md, section 7), so it is flown on demand
+less than EKF2's own creep on SIH: on real PX4 it ended in a rate burst at the grown edge once in
+17 flights (docs/ENVELOPE.md, section 7), so it is flown on demand
 (`scripts/px4_envelope_study.py --scenes wall_gap`) and in the bundled simulator's suite."""
 from __future__ import annotations
 
