@@ -76,11 +76,12 @@ def test_scene_is_flown_inside_the_envelope(tmp_path, scene):
 @pytest.mark.slow
 def test_bare_law_stalls_or_hits_where_the_route_flies(tmp_path):
     """The same wall square with --no-route: the law alone presses against the wall (the goal
-    straight behind it) and is stopped by the stall detector or the margin check; the routed flight
-    above reaches."""
+    straight behind it) and is stopped by the stall detector, the margin check or the envelope
+    hand-over; the routed flight above reaches."""
     rc, s, _, _ = fly(tmp_path, "--scenario", "wall_square", "--no-route", "--t-max", "40")
     assert rc != 0 and not s["reached"], s
-    assert s["outcome"] in ("stalled", "clearance_below_margin", "timeout", "crashed"), s["outcome"]
+    # pressed against the face, its rates saturate there: the envelope hand-over (Hold) may end it first
+    assert s["outcome"] in ("stalled", "clearance_below_margin", "envelope_exceeded", "timeout", "crashed"), s["outcome"]
 
 
 @pytest.mark.slow

@@ -53,7 +53,7 @@ def test_routed_companion_reaches_the_goal(tmp_path, name):
 def test_the_bare_law_is_trapped_in_the_u(tmp_path):
     rc, s, _, _ = fly(tmp_path, "--scenario", "u_trap", "--no-route", "--t-max", "45")
     assert rc != 0 and not s["reached"], s
-    assert s["outcome"] in ("clearance_below_margin", "timeout", "crashed", "stalled"), s["outcome"]
+    assert s["outcome"] in ("clearance_below_margin", "envelope_exceeded", "timeout", "crashed", "stalled"), s["outcome"]
 
 
 @pytest.mark.parametrize("name", WORLDS + ["maze"])
