@@ -12,6 +12,7 @@ import os
 import shutil
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import pytest
@@ -66,8 +67,50 @@ def fly(name: str, case: str, seed: int = 0, backend: str = "pymavlink", timeout
         cmd += ["--hover-s", str(hover_s)]
     if sense is not None:
         cmd += ["--sense", sense]
-    with open(out / "driver.log", "w") as log:
-        proc = subprocess.run(cmd, cwd=REPO, stdout=log, stderr=subprocess.STDOUT, timeout=timeout_s,
-                              env={**os.environ, **(env or {})})
-    assert proc.returncode == 0, f"driver failed ({proc.returncode}): {(out / 'driver.log').read_text()[-2000:]}"
-    return Flight.load(out)
+    for attempt in (1, 2):
+        with open(out / "driver.log", "w") as log:
+            proc = subprocess.run(cmd, cwd=REPO, stdout=log, stderr=subprocess.STDOUT, timeout=timeout_s,
+                                  env={**os.environ, **(env or {})})
+        assert proc.returncode == 0, f"driver failed ({proc.returncode}): {(out / 'driver.log').read_text()[-2000:]}"
+        stall = sih_sensor_stall(out)
+        if stall is None:
+            return Flight.load(out)
+        assert attempt == 1, f"SIH's sensors stalled in the retry too: {stall}"
+        # a rig fault, not the companion's: keep the evidence, say so, fly once more
+        kept = out.with_name(f"{name}_rig_fault")
+        if kept.exists():
+            shutil.rmtree(kept)
+        out.rename(kept)
+        out.mkdir(parents=True)
+        warnings.warn(f"{name}: {stall}; artifacts in {kept}; flown again", RigFaultWarning, stacklevel=2)
+
+
+class RigFaultWarning(UserWarning):
+    """The simulator under PX4 failed, not the flight (pytest -ra lists these)."""
+
+
+def sih_sensor_stall(out: Path) -> str | None:
+    """Why this boot's SIH stopped its GNSS while its IMU ran on, from PX4's ULog, or None.
+
+    Seen once in CI's real-PX4 suite (forest 1, on d4607d7): SIH published no sensor_gps,
+    sensor_baro or sensor_mag after the arm while sensor_combined went on for 25 s. EKF2 dead-
+    reckoned, drifted 2 m by the end of the climb and 6 m later, and the companion, flying that
+    estimate as any companion must, met a trunk in the truth. A real vehicle losing GNSS is the
+    companion's business; SIH stopping its own sensors is the rig's (the companion has no GNSS
+    health check yet: docs/COMPANION.md)."""
+    logs = sorted((out / "px4").glob("*.ulg"))
+    if not logs:
+        return None
+    from pyulog import ULog
+    try:
+        u = ULog(str(logs[-1]), ["sensor_gps", "sensor_combined"])
+    except Exception:       # noqa: BLE001 - a truncated log is judged by the flight's own checks
+        return None
+    last = {d.name: float(d.data["timestamp"][-1]) / 1e6 for d in u.data_list if len(d.data["timestamp"])}
+    if "sensor_combined" not in last:
+        return None
+    gps = last.get("sensor_gps", u.start_timestamp / 1e6)
+    if last["sensor_combined"] - gps > 3.0:
+        return (f"SIH's GNSS stopped {last['sensor_combined'] - gps:.1f} s before its IMU "
+                f"(ULog {logs[-1].name}: last sensor_gps at {gps - u.start_timestamp / 1e6:.1f} s)")
+    return None
