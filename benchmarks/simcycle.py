@@ -32,24 +32,24 @@ def parts(sc) -> dict:
         sim.warm_up()
         c = sim.commander
         c.armed, c.user_mode = True, "OFFBOARD"
-        sim.setpoint = Setpoint("rates", np.array([0.0, 0.0, 0.0]), None, 0.5)
+        sim.lockstep.setpoint = Setpoint("rates", np.array([0.0, 0.0, 0.0]), None, 0.5)
         enc, parser = adapter.encoder(245, 190), adapter.Parser()
         sat = mv.MAVLink_set_attitude_target_message(1000, 1, 1, 128, [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0,
                                                      0.5).pack(enc)
         msg = parser.parse(sat)[0]
         out = {}
         out["s_parse_set_attitude_target_us"] = _timed(lambda: parser.parse(sat), 3000)
-        out["s_decode_us"] = _timed(lambda: decode(msg, 0.5, sim.rate_max, sim.stats), 3000)
+        out["s_decode_us"] = _timed(lambda: decode(msg, 0.5, sim.lockstep.rate_max, sim.lockstep.stats), 3000)
 
         def step():
-            c.last_setpoint_t = sim.t_sim        # keep the offboard stream alive
+            c.last_setpoint_t = sim.flight.t_sim        # keep the offboard stream alive
             sim.step()
         out["s_step_us"] = _timed(step, 2000)
-        v = sim.vehicle
+        v = sim.flight.vehicle
         out["s_vehicle_step_us"] = _timed(lambda: v.step(np.zeros(3), 0.5, True, False), 3000)
-        out["s_clearance_us"] = _timed(lambda: sim.world.clearance(v.state.p_ned), 3000)
-        out["s_build_odometry_us"] = _timed(lambda: telemetry.build("ODOMETRY", sim), 3000)
-        m = telemetry.build("ODOMETRY", sim)
+        out["s_clearance_us"] = _timed(lambda: sim.flight.world.clearance(v.state.p_ned), 3000)
+        out["s_build_odometry_us"] = _timed(lambda: telemetry.build("ODOMETRY", sim.flight, c), 3000)
+        m = telemetry.build("ODOMETRY", sim.flight, c)
         out["s_pack_odometry_us"] = _timed(lambda: m.pack(sim.links["api"].mav), 3000)
         return out
     finally:

@@ -1,5 +1,15 @@
-"""The simulator process: physics + commander + navigator + MAVLink links, on one clock.
+"""The simulator process: the composition of its parts, on one clock (docs/ARCHITECTURE.md,
+"The simulator's parts"). `Simulator` builds them from a `SimConfig` and wires them; it is the one
+module that sees them all, and no part imports it:
 
+- the vehicle part (sim/flight.py `Flight`: body, estimator, world, wind, clock, counts);
+- the commander and modes (sim/commander.py `Commander`, sim/navigator.py `Navigator`);
+- telemetry (sim/telemetry.py `Streams`) and notices (sim/notices.py: STATUSTEXT, EVENTs);
+- the setpoint input and lockstep (sim/lockstep.py `Lockstep`);
+- the MAVLink handlers (sim/handlers.py, on a `HandlerParts` bundle);
+- the transport (sim/transport.py `Link`, one per port pair).
+
+`step` is one physics step: the parts called in a fixed order. `run` is the loop on the links.
 Real time: simulated time follows the wall clock. Lockstep (docs/CONTRACTS.md): simulated time
 advances only when a SET_ATTITUDE_TARGET arrives; HEARTBEAT is sent at 1 Hz of simulated time,
 and at 1 Hz of wall time while the clock stands still (so clients can discover the vehicle).
@@ -7,7 +17,6 @@ and at 1 Hz of wall time while the clock stands still (so clients can discover t
 from __future__ import annotations
 
 import dataclasses
-import heapq
 import json
 import math
 import select
@@ -16,26 +25,29 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from offboard import frames, px4
+from offboard import frames
 from offboard.config import ConfigError, check_point_free, load_map
 from offboard.paths import resolve_config
 from offboard.spin import DEFAULT_SPIN_S, Spinner
-from sim import commander as cmdr, telemetry
+from sim import commander as cmdr
 from sim.commander import Commander
 from sim.estimator import Estimator, model_named
-from sim.events import EventSender
+from sim.flight import Flight
+from sim.handlers import HandlerParts, Handlers
+from sim.lockstep import Lockstep
+from sim.mission import MissionStore
 from sim.navigator import Navigator, attitude_rates
+from sim.notices import Notices
 from sim.params import RATE_MAX_NAMES, RATE_PID_NAMES, Params
 from sim.profile import AXES, load_profile
-from sim.setpoints import SetpointStats, decode
 from sim.shown import ObstacleDistanceSeen
+from sim.telemetry import Streams
 from sim.transport import Link, mavlink2 as mv
 from sim.truthlog import TruthLog
 from sim.vehicle import VehicleModel
 from sim.world import World
 
 MAV_TYPE = {"quadrotor": mv.MAV_TYPE_QUADROTOR, "satellite": mv.MAV_TYPE_GENERIC}
-MAX_LOCKSTEP_ADVANCE_S = 0.1
 
 
 @dataclass
@@ -98,10 +110,8 @@ class Simulator:
         else:
             self.map = None
         frame = self.map.frame if self.map else "ENU"
-        self.frame = frame
         # the floor: the map's ground (NED z), else NED z = 0 as before
         gz = self.map.ground_z_ned if self.map is not None and self.map.ground_z_ned is not None else 0.0
-        self.ground_z = float(gz)
         start_ned = frames.map_to_ned(np.array(cfg.start, float), frame)
         mc = self.profile.is_multicopter
         if mc and cfg.airborne and start_ned[2] >= gz:
@@ -112,93 +122,63 @@ class Simulator:
             p0[2] = gz
         if self.map is not None:
             check_point_free(self.map, frames.ned_to_map(p0, frame), "--start", "X Y Z", veh.radius_m)
-        self.params = Params()
-        if veh.hover_thrust > 0:
-            self.params.set("MPC_THR_HOVER", float(np.clip(veh.hover_thrust, 0.1, 0.8)))
-        for axis, pid in zip(AXES, self.profile.pid):
-            for term in ("p", "i", "d"):
-                self.params.set(RATE_PID_NAMES[(axis, term)], getattr(pid, term))
-        for name, r in zip(RATE_MAX_NAMES, veh.rate_max_radps):
-            self.params.set(name, float(np.float32(np.degrees(float(r)))))
-        self.params.set("MPC_TILTMAX_AIR", float(np.clip(getattr(veh, "tilt_max_deg", 45.0), 20.0, 89.0)))
-        for name, value in cfg.params:
-            self.params.set(name, value)
-        self.mav_type = MAV_TYPE[veh.mav_type]
+        self.params = self._params()
         # what PARAM_VALUE says (float32) is the limit: the companion reads the same number
-        self.rate_max = np.radians([float(np.float32(self.params[n])) for n in RATE_MAX_NAMES])
-        self.vehicle = VehicleModel(self.profile, p0, ground_z_ned=gz if mc else 0.0)
+        rate_max = np.radians([float(np.float32(self.params[n])) for n in RATE_MAX_NAMES])
+        vehicle = VehicleModel(self.profile, p0, ground_z_ned=gz if mc else 0.0)
         try:
             est_model = model_named(cfg.estimator or self.profile.estimator)
         except ValueError as exc:
             raise ConfigError("--estimator", cfg.estimator, str(exc)) from None
-        self.estimator = Estimator(est_model, cfg.estimator_seed, self.profile.physics_dt_s,
-                                   self.profile.gyro_cutoff_hz)
+        estimator = Estimator(est_model, cfg.estimator_seed, self.profile.physics_dt_s, self.profile.gyro_cutoff_hz)
+        wind = None
+        if any(cfg.wind_ned) or cfg.turbulence not in (0, 0.0, "0", None):
+            from offboard.wind import Wind, WindError
+            try:
+                wind = Wind(cfg.wind_ned, cfg.turbulence, cfg.wind_seed, cfg.wind_altitude_m)
+            except WindError as exc:
+                raise ConfigError("--wind/--turbulence", None, str(exc)) from None
+        self.log = TruthLog(cfg.truth_log)
+        home_ned = np.array([p0[0], p0[1], gz]) if mc else p0.copy()
+        self.flight = Flight(self.profile, self.params, vehicle, estimator, World(self.map, veh.radius_m), self.log,
+                             home_ned=home_ned, ground_z=float(gz), frame=frame, wind=wind,
+                             thrust_loss_at_s=cfg.thrust_loss_at_s, thrust_loss_s=cfg.thrust_loss_s)
         self._apply_rate_gains()
         self.commander = Commander(self.params, mc)
         self.navigator = Navigator(self.params, veh.gravity_mps2, mc)
-        self.home_ned = np.array([p0[0], p0[1], gz]) if mc else p0.copy()
         if not mc:
             self.commander.landed_state = cmdr.IN_AIR
         if mc and cfg.airborne:
             c = self.commander
             c.armed, c.took_off, c.landed_state = True, True, cmdr.IN_AIR
             hover_u = veh.mass_kg * veh.gravity_mps2 / self.profile.true_max_thrust_n
-            self.vehicle.act[:] = hover_u
-            self.vehicle.act_cmd[:] = hover_u
-            self.vehicle.grounded = False
-            self.estimator.level = 1.0               # already flying: the estimator's errors are built up
-        self.world = World(self.map, veh.radius_m)
-        self.dt = self.profile.physics_dt_s
-        self.n_steps = 0
-        self.t_sim = 0.0
-        self.setpoint = None
-        self.thrust_cmd = 0.0
-        self.rates_cmd = np.zeros(3)
-        self.stats = SetpointStats()
-        self.nonfinite_state = 0                 # physics steps with a non-finite state or command
-        self.collisions = 0
-        self._thrust_lost = False
-        self.ground_strikes = 0
-        self.clearance = float("inf")
-        self.collision_idx = -1
-        self.contact_s = 0.0
-        self.flight_s = 0.0
+            vehicle.act[:] = hover_u
+            vehicle.act_cmd[:] = hover_u
+            vehicle.grounded = False
+            estimator.level = 1.0               # already flying: the estimator's errors are built up
         self.stop = False
-        self.last_reject_note = -1e9
-        self.log = TruthLog(cfg.truth_log)
         self.links = {"api": Link("api", cfg.host, cfg.api_listen, cfg.api_port),
                       "gcs": Link("gcs", cfg.host, cfg.gcs_listen, cfg.gcs_port)}
-        self.sched = {k: telemetry.Schedule(k) for k in self.links}
-        if not cfg.odometry:
-            for sch in self.sched.values():
-                sch.disable("ODOMETRY")
-        if self.profile.rangefinder_max_m <= 0:
-            for sch in self.sched.values():
-                sch.disable("DISTANCE_SENSOR")
-        self._step_end = None                    # lockstep: (link, t) of the advance under way
+        self.notices = Notices(self.links, self.log)
+        self.telemetry = Streams(self.links, self.flight, self.commander, MAV_TYPE[veh.mav_type],
+                                 odometry=cfg.odometry)
         self.spinner = Spinner(cfg.lockstep_spin_s) if cfg.lockstep and cfg.lockstep_spin_s > 0 else None
         self._await_offboard = any(o.after for o in cfg.outages)
-        self.event_sender = EventSender(self._send_all)
-        self.next_hb = 0.0
-        self.last_hb_wall = -1e9
-        self.pending_sp: list = []               # lockstep fault delay: (t_active, n, setpoint)
-        self.sim_delay = False
         self.rejected_sender = 0
         self.obstacle_distance = ObstacleDistanceSeen()   # what the companion shows PX4 (OBSTACLE_DISTANCE)
         self.signing_notes = 0
         self._last_sign_note = -1e9
-        self._setup_robustness(cfg)
-        self.wind = None
-        if any(cfg.wind_ned) or cfg.turbulence not in (0, 0.0, "0", None):
-            from offboard.wind import Wind, WindError
-            try:
-                self.wind = Wind(cfg.wind_ned, cfg.turbulence, cfg.wind_seed, cfg.wind_altitude_m)
-            except WindError as exc:
-                raise ConfigError("--wind/--turbulence", None, str(exc)) from None
-        from sim.handlers import Handlers
-        self.handlers = Handlers(self)
-        from sim.mission import MissionStore
+        sim_delay = self._setup_robustness(cfg)
+        self.lockstep = Lockstep(self.flight, self.commander, self.telemetry, self.links, self.log,
+                                 self.notices.statustext, self.step, rate_max=rate_max,
+                                 thrust_range=(veh.thrust_min, veh.thrust_max), lockstep=cfg.lockstep,
+                                 sim_delay=sim_delay, fault_links=cfg.fault_links)
         self.mission = MissionStore()
+        self.handlers = Handlers(HandlerParts(
+            commander=self.commander, flight=self.flight, params=self.params, telemetry=self.telemetry,
+            links=self.links, notices=self.notices, mission=self.mission, log=self.log,
+            obstacle_distance=self.obstacle_distance, on_setpoint=self.lockstep.on_setpoint,
+            sender_ok=self.sender_ok, param_changed=self.param_changed))
         self.sensing = None
         if cfg.sense:
             from sim import sensing
@@ -211,28 +191,46 @@ class Simulator:
                 raise ConfigError("--sense", cfg.sense, str(exc)) from None
             from offboard.config.maps import empty_map
             world = self.map if self.map is not None else dataclasses.replace(
-                empty_map(), ground_z_ned=self.ground_z, ground_mode="file")
+                empty_map(), ground_z_ned=float(gz), ground_mode="file")
             self.sensing = sensing.SensorRig(ms, world, cfg.host, cfg.sensor_port, cfg.sensor_seed)
 
-    def _setup_robustness(self, cfg: SimConfig) -> None:
+    def _params(self) -> Params:
+        """PX4's parameters: the vehicle file's (hover, rate PIDs and limits, tilt), then --param."""
+        veh = self.profile.vehicle
+        params = Params()
+        if veh.hover_thrust > 0:
+            params.set("MPC_THR_HOVER", float(np.clip(veh.hover_thrust, 0.1, 0.8)))
+        for axis, pid in zip(AXES, self.profile.pid):
+            for term in ("p", "i", "d"):
+                params.set(RATE_PID_NAMES[(axis, term)], getattr(pid, term))
+        for name, r in zip(RATE_MAX_NAMES, veh.rate_max_radps):
+            params.set(name, float(np.float32(np.degrees(float(r)))))
+        params.set("MPC_TILTMAX_AIR", float(np.clip(getattr(veh, "tilt_max_deg", 45.0), 20.0, 89.0)))
+        for name, value in self.cfg.params:
+            params.set(name, value)
+        return params
+
+    def _setup_robustness(self, cfg: SimConfig) -> bool:
+        """Faults, outages and signing on the links; True if fault delays run on simulated time."""
         from mavlink_px4 import adapter, signing
         from sim import faults
         clock = cfg.fault_delay_clock
         if clock == "sim" and not cfg.lockstep:
             raise ConfigError("--fault-delay-clock", "sim", "simulated-time delays need --lockstep")
-        self.sim_delay = cfg.lockstep and clock in ("auto", "sim")
+        sim_delay = cfg.lockstep and clock in ("auto", "sim")
         spec_in, spec_out = cfg.fault_in or faults.FaultSpec(), cfg.fault_out or faults.FaultSpec()
         for name, link in self.links.items():
             if name in cfg.fault_links and (spec_in.active or spec_out.active or cfg.outages):
                 link.fault_in = faults.Channel(spec_in, cfg.fault_seed, f"{name}/in", cfg.outages,
-                                               wall_delay=not self.sim_delay)
+                                               wall_delay=not sim_delay)
                 link.fault_out = faults.Channel(spec_out, cfg.fault_seed, f"{name}/out", cfg.outages,
-                                                wall_delay=not self.sim_delay)
+                                                wall_delay=not sim_delay)
             if cfg.signing_key is not None:
                 adapter.start_signing(link.mav, cfg.signing_key, link_id=1 if name == "api" else 2)
                 link.verifier = signing.Verifier(cfg.signing_key)
                 link.require_signing = cfg.require_signing
                 link.on_reject = self._on_signing_reject
+        return sim_delay
 
     def _on_signing_reject(self, reason: str, msg, addr) -> None:
         """Refused frame (--require-signing): counted by the link's Verifier; logged (the first
@@ -244,7 +242,7 @@ class Simulator:
         now = time.monotonic()
         if now - self._last_sign_note >= 5.0:
             self._last_sign_note = now
-            self.statustext(4, f"Signing: {self.signing_notes} frames rejected")
+            self.notices.statustext(4, f"Signing: {self.signing_notes} frames rejected")
 
     def sender_ok(self, msg) -> bool:
         """Commands, setpoints and parameter changes only from the expected senders
@@ -259,175 +257,69 @@ class Simulator:
                 self.log.event(f"sender rejected: {msg.get_type()} from {src[0]}/{src[1]}")
         return ok
 
-    # --- helpers ------------------------------------------------------------------------------
     def _apply_rate_gains(self) -> None:
         g = {term: [self.params[RATE_PID_NAMES[(a, term)]] for a in AXES] for term in ("p", "i", "d")}
-        self.vehicle.rates.set_gains(g["p"], g["i"], g["d"])
+        self.flight.vehicle.rates.set_gains(g["p"], g["i"], g["d"])
 
     def param_changed(self, name: str) -> None:
         if name.startswith("MC_") and "RATE_" in name and not name.endswith("MAX"):
             self._apply_rate_gains()
 
-    def prearm_ok(self) -> bool:
-        c = self.commander
-        if c.crashed or c.mode in px4.RC_MODES:
-            return False
-        return c.mode != "OFFBOARD" or c.stream_live(self.t_sim)
-
-    def battery_pct(self) -> int:
-        return int(max(5, 100 - self.flight_s / 18.0))
-
-    def battery_mv(self) -> int:
-        return int(16800 - (100 - self.battery_pct()) * 24)
-
-    def _send_all(self, msg) -> None:
-        for link in self.links.values():
-            link.send(msg)
-
-    def flush_events(self) -> None:
-        """Send what the commander queued: PX4's EVENTs (sim/events.py), or a STATUSTEXT for news
-        only the simulator has (a collision)."""
-        c = self.commander
-        for kind, a, b in c.events:
-            if kind == "event":
-                text = self.event_sender.emit(self.t_sim, a, *b)
-                self.log.event(f"event px4::{a}: {text}")
-            else:
-                self.statustext(a, b)
-        c.events.clear()
-
-    def statustext(self, severity: int, text: str) -> None:
-        self.log.event(f"statustext {text}")
-        msg = mv.MAVLink_statustext_message(severity, text[:50].encode(), 0, 0)
-        for link in self.links.values():
-            link.send(msg)
-
-    def rangefinder_cm(self) -> int:
-        """The downward rangefinder as SIH's (v1.16) reads it: the true height above the flat ground
-        along the body's z axis, exact, clipped to [0, max] (cm). It sees no obstacle."""
-        st = self.vehicle.state
-        cos_tilt = float(st.R_ned_frd[2, 2])
-        h = self.ground_z - float(st.p_ned[2])
-        d = h / cos_tilt if cos_tilt > 0.05 else self.profile.rangefinder_max_m
-        return int(round(min(max(d, 0.0), self.profile.rangefinder_max_m) * 100))
-
-    def estimate(self):
-        """The state as telemetry reports it (sim/estimator.py): truth + errors, or the truth."""
-        return self.estimator.estimate(self.vehicle.state)
-
-    def send_heartbeat(self) -> None:
-        self.last_hb_wall = time.monotonic()
-        hb = telemetry.heartbeat(self)
-        for link in self.links.values():
-            link.send(hb)
-
-    def send_stream(self, link_name: str, name: str, addr=None) -> None:
-        self.links[link_name].send(telemetry.build(name, self), addr)
-
     # --- one physics step -----------------------------------------------------------------------
     def _control_input(self):
-        c = self.commander
+        """What the vehicle is commanded this step: the companion's setpoint in Offboard, else
+        what the navigator flies on the estimate, nothing disarmed or crashed."""
+        c, f = self.commander, self.flight
         if not c.armed or c.crashed or c.nav == "OFFBOARD":
             self.navigator.idle()        # the next auto mode is entered afresh (Hold: here, not at its old point)
         if not c.armed or c.crashed:
             return np.zeros(3), 0.0, False
         if c.nav == "OFFBOARD":
-            sp = self.setpoint
+            sp = self.lockstep.setpoint
             if sp is None:
                 return np.zeros(3), 0.0, False
             if sp.kind == "rates":
                 return sp.rates_frd, sp.thrust, False
             R_sp = frames.quat_to_rot(sp.q_wxyz)
-            return attitude_rates(self.estimate().R_ned_frd, R_sp, sp.rates_frd[2]), sp.thrust, False
-        return self.navigator.fly(c.nav, self.t_sim, self.dt, self.estimate(), self.home_ned,
+            return attitude_rates(f.estimate().R_ned_frd, R_sp, sp.rates_frd[2]), sp.thrust, False
+        return self.navigator.fly(c.nav, f.t_sim, f.dt, f.estimate(), f.home_ned,
                                   c.landed_state)      # PX4 flies its auto modes on its estimate
 
-    def _land_detector(self) -> int:
-        c, v = self.commander, self.vehicle
-        if not self.profile.is_multicopter:
-            return cmdr.IN_AIR
-        if v.grounded:
-            if c.landed_state == cmdr.ON_GROUND:
-                hover = v.mass * v.g / self.profile.true_max_thrust_n
-                lifting = c.armed and self.thrust_cmd >= hover
-                return cmdr.IN_AIR if lifting else cmdr.ON_GROUND
-            self.contact_s += self.dt
-            if self.contact_s >= self.profile.land_detect_s or not c.armed:
-                return cmdr.ON_GROUND
-            return cmdr.LANDING if c.nav in ("AUTO.LAND", "descend", "AUTO.RTL") else cmdr.IN_AIR
-        self.contact_s = 0.0
-        if c.nav == "AUTO.TAKEOFF" and c.armed:
-            return cmdr.TAKEOFF
-        if c.nav in ("AUTO.LAND", "descend") and c.armed:
-            return cmdr.LANDING
-        return cmdr.IN_AIR
-
     def step(self) -> None:
-        c = self.commander
-        while self.pending_sp and self.pending_sp[0][0] <= self.t_sim + 1e-9:
-            self.setpoint = heapq.heappop(self.pending_sp)[2]
+        c, f = self.commander, self.flight
+        self.lockstep.apply_due()
         rates, thrust, done = self._control_input()
-        t_loss = self.cfg.thrust_loss_at_s
-        if t_loss is not None and t_loss <= self.t_sim < t_loss + self.cfg.thrust_loss_s:
-            if not self._thrust_lost:
-                self._thrust_lost = True
-                self.log.event(f"fault: thrust lost at {self.t_sim:.3f} s")
-            thrust = 0.0              # every motor stops (a fault only the simulator knows of)
-        self.rates_cmd, self.thrust_cmd = np.asarray(rates, float), float(thrust)
-        if self.wind is not None:
-            self.vehicle.wind_ned = self.wind.at(self.t_sim)
+        f.command(np.asarray(rates, float), float(f.thrust_fault(thrust)))
         if not c.crashed:
-            was_grounded, v_before = self.vehicle.grounded, self.vehicle.state.v_ned.copy()
-            self.vehicle.step(self.rates_cmd, self.thrust_cmd, c.armed, c.landed_state == cmdr.ON_GROUND,
-                              self.estimator.rate_loop_noise())
-            if self.vehicle.grounded and not was_grounded:
-                self._check_touchdown(v_before)
-        self.estimator.step(c.armed and not c.crashed, not self.vehicle.grounded)
-        self.n_steps += 1
-        self.t_sim = self.n_steps * self.dt
-        if c.armed:
-            self.flight_s += self.dt
+            crash = f.physics(c.armed, c.landed_state == cmdr.ON_GROUND)
+            if crash:
+                c.crash(crash)
+        f.estimator.step(c.armed and not c.crashed, not f.vehicle.grounded)
+        f.tick(c.armed)
         if done and c.user_mode == "AUTO.TAKEOFF" and c.failsafe is None:
             c.user_mode = "AUTO.LOITER"                 # PX4 says nothing here
             self.log.event("takeoff complete, holding")
-        self._check_collision()
+        if not c.crashed:
+            crash = f.check_collision()
+            if crash:
+                c.crash(crash)
         if self.sensing is not None:
-            self.sensing.step(self.t_sim, self.vehicle.state.p_ned, self.vehicle.state.R_ned_frd)
+            self.sensing.step(f.t_sim, f.vehicle.state.p_ned, f.vehicle.state.R_ned_frd)
         was_armed, mode_before = c.armed, c.mode
-        c.update(self.t_sim, self._land_detector())
+        c.update(f.t_sim, f.land_detector(c.armed, c.landed_state, c.nav))
         if c.events:
-            self.flush_events()
+            self.notices.flush(c.events, f.t_sim)
         if c.mode != mode_before or c.armed != was_armed:
             self.log.event(f"mode {c.mode} armed {int(c.armed)}")
         if self._await_offboard and c.mode == "OFFBOARD":
             self._offboard_entered()
-        if self.log.w is not None:
-            q = frames.rot_to_quat(self.vehicle.state.R_ned_frd)
-            self.log.row(self.t_sim, self.vehicle.state, q, self.vehicle.thrust_n,
-                         [self.thrust_cmd, *self.rates_cmd], c.mode, c.armed, c.landed_state,
-                         self.clearance, self.collision_idx, self.vehicle.wind_ned)
-        self.collision_idx = -1
-        st = self.vehicle.state
-        # one finiteness test of the sum (inf - inf and nan propagate), exact per element only when it fails
-        if not math.isfinite(sum(st.p_ned.tolist()) + sum(st.v_ned.tolist()) + sum(self.rates_cmd.tolist())
-                             + self.thrust_cmd):
-            if not (np.all(np.isfinite(st.p_ned)) and np.all(np.isfinite(st.v_ned)) and
-                    np.all(np.isfinite(self.rates_cmd)) and math.isfinite(self.thrust_cmd)):
-                self.nonfinite_state += 1
-        if self.t_sim + 1e-9 >= self.next_hb:        # 1 Hz of simulated time, as PX4 in lockstep
-            self.send_heartbeat()
-            self.next_hb += 1.0
-        if self.t_sim + 1e-9 >= self.event_sender.next_current_t:
-            self._send_all(self.event_sender.current_sequence(self.t_sim))
-        end = self._step_end
-        for name, sched in self.sched.items():
-            due = sched.due(self.t_sim)
-            if not due:
-                continue
-            skip = sched.step_done() if end is not None and name == end[0] and self.t_sim + 1e-9 >= end[1] else ()
-            for stream in due:
-                if stream not in skip:            # the step-done message carries this instant
-                    self.send_stream(name, stream)
+        f.log_row(c.mode, c.armed, c.landed_state)
+        f.count_nonfinite()
+        self.telemetry.heartbeat_due(f.t_sim)
+        ev = self.notices.events
+        if f.t_sim + 1e-9 >= ev.next_current_t:
+            self.notices.send_all(ev.current_sequence(f.t_sim))
+        self.telemetry.send_due(f.t_sim, self.lockstep.step_end)
 
     def _offboard_entered(self) -> None:
         """Outages given as offboard+START (sim/faults.py) start counting now (the first time)."""
@@ -437,95 +329,19 @@ class Simulator:
             if o.after == "offboard" and o.origin_s is None:
                 o.origin_s = t
 
-    def _check_touchdown(self, v_ned: np.ndarray) -> None:
-        """A touchdown faster than a landing is a crash (docs/SIMULATOR.md, "Ground strikes"):
-        descending faster than MPC_Z_VEL_MAX_DN (the fastest descent PX4 commands in any mode; a
-        landing comes down at MPC_LAND_SPEED 0.7 m/s) or moving faster than LNDMC_XY_VEL_MAX
-        horizontally (PX4's land detector never calls a vehicle that fast landed)."""
-        vz, vxy = float(v_ned[2]), float(np.linalg.norm(v_ned[:2]))
-        z_max, xy_max = float(self.params["MPC_Z_VEL_MAX_DN"]), float(self.params["LNDMC_XY_VEL_MAX"])
-        if vz <= z_max and vxy <= xy_max:
-            return
-        self.collisions += 1
-        self.ground_strikes += 1
-        self.collision_idx = -1
-        self.clearance = min(self.clearance, 0.0)
-        p_map = frames.ned_to_map(self.vehicle.state.p_ned, self.frame)
-        self.log.event(f"ground strike at {', '.join(f'{x:.2f}' for x in p_map)} ({self.frame}): descending "
-                       f"{vz:.2f} m/s (max {z_max:g}), horizontal {vxy:.2f} m/s (max {xy_max:g}): crashed")
-        self.commander.crash(f"Crash: ground strike, {vz:.1f} m/s down {vxy:.1f} m/s across")   # STATUSTEXT: 50 chars
-        self.vehicle.disable()
-
-    def _check_collision(self) -> None:
-        if self.commander.crashed:
-            return
-        clr, idx, kind = self.world.clearance(self.vehicle.state.p_ned)
-        self.clearance = clr
-        if clr < 0.0:
-            self.collisions += 1
-            self.collision_idx = idx
-            p_map = frames.ned_to_map(self.vehicle.state.p_ned, self.frame)
-            self.log.event(f"collision with {kind} at {', '.join(f'{x:.2f}' for x in p_map)} ({self.frame}): crashed")
-            self.commander.crash(f"Crash: collision with {kind}"[:50])
-            self.vehicle.disable()
-
-    # --- setpoints ------------------------------------------------------------------------------
-    def on_setpoint(self, msg, link_name: str) -> None:
-        last = self.setpoint.thrust if self.setpoint else 0.0
-        sp, reason = decode(msg, last, self.rate_max, self.stats)
-        if sp is None:
-            self.log.event(f"setpoint rejected: {reason}")
-            if self.t_sim - self.last_reject_note >= 1.0 or self.cfg.lockstep:
-                self.last_reject_note = self.t_sim
-                self.statustext(4, f"Offboard setpoint rejected: {reason}")
-        else:
-            v = self.profile.vehicle
-            if not (v.thrust_min - 1e-9 <= sp.thrust <= v.thrust_max + 1e-9):
-                self.stats.thrust_outside_vehicle_limits += 1
-            if self.sim_delay and link_name in self.cfg.fault_links and self.links[link_name].fault_in:
-                lk = self.links[link_name]
-                d = lk.fault_in.sim_delay_s() + lk.fault_out.sim_delay_s()
-                if d > 0:
-                    heapq.heappush(self.pending_sp, (self.t_sim + d, self.stats.received, sp))
-                else:
-                    self.setpoint = sp
-            else:
-                self.setpoint = sp
-            self.commander.setpoint_received(self.t_sim)
-        if self.cfg.lockstep:
-            self._advance(msg.time_boot_ms / 1000.0, link_name)
-
-    def _advance(self, stamp_s: float, link_name: str) -> None:
-        """Lockstep (docs/CONTRACTS.md): step to the stamp, then the step-done message; what every
-        link has to send meanwhile goes out in one datagram per peer."""
-        target = min(max(self.t_sim, stamp_s), self.t_sim + MAX_LOCKSTEP_ADVANCE_S)
-        end = math.ceil(target / self.dt - 1e-9) * self.dt      # the first step >= target
-        self._step_end = (link_name, end)
-        for lk in self.links.values():
-            lk.hold()
-        try:
-            while self.n_steps * self.dt < target - 1e-9:
-                self.step()
-            for name in self.sched[link_name].step_done():
-                self.send_stream(link_name, name)
-        finally:
-            self._step_end = None
-            for lk in self.links.values():
-                lk.release()
-
     # --- main loop ------------------------------------------------------------------------------
     def ready_line(self) -> str:
         return json.dumps({"event": "ready", "host": self.cfg.host,
                            "api_listen": self.links["api"].listen_port, "api_port": self.cfg.api_port,
                            "gcs_listen": self.links["gcs"].listen_port, "gcs_port": self.cfg.gcs_port,
                            "lockstep": self.cfg.lockstep, "vehicle": self.profile.vehicle.name,
-                           "physics_dt_s": self.dt, "start_ned": self.vehicle.state.p_ned.tolist()})
+                           "physics_dt_s": self.flight.dt, "start_ned": self.flight.vehicle.state.p_ned.tolist()})
 
     def summary(self) -> dict:
-        s = self.stats
-        return {"event": "exit", "sim_time_s": round(self.t_sim, 6), "collisions": self.collisions,
-                "final_p_ned": [round(float(x), 4) for x in self.vehicle.state.p_ned],
-                "ground_strikes": self.ground_strikes,
+        s, f = self.lockstep.stats, self.flight
+        return {"event": "exit", "sim_time_s": round(f.t_sim, 6), "collisions": f.collisions,
+                "final_p_ned": [round(float(x), 4) for x in f.vehicle.state.p_ned],
+                "ground_strikes": f.ground_strikes,
                 "setpoints_received": s.received, "setpoints_accepted": s.accepted,
                 "setpoints_rejected": s.rejected, "rejected_nonfinite": s.rejected_nonfinite,
                 "rejected_out_of_range": s.rejected_range, "rejected_type_mask": s.rejected_mask,
@@ -540,8 +356,8 @@ class Simulator:
                              for n, lk in self.links.items()} if self.cfg.signing_key is not None else None),
                 "faults": {n: {"in": lk.fault_in.stats.as_dict(), "out": lk.fault_out.stats.as_dict()}
                            for n, lk in self.links.items() if lk.fault_in is not None} or None,
-                "nonfinite_state": self.nonfinite_state, "events_sent": self.event_sender.count,
-                "wind": self.wind.describe() if self.wind is not None else None,
+                "nonfinite_state": f.nonfinite_state, "events_sent": self.notices.events.count,
+                "wind": f.wind.describe() if f.wind is not None else None,
                 "sensing": self.sensing.summary() if self.sensing is not None else None,
                 "obstacle_distance": self.obstacle_distance.summary()}
 
@@ -549,13 +365,15 @@ class Simulator:
         """Compile the physics kernels (or load them from numba's cache) before the clock starts:
         a first compile takes seconds, which a real-time client would see as a frozen vehicle."""
         import copy
-        copy.deepcopy(self.vehicle).step(np.zeros(3), 0.0, True, True)
-        self.world.clearance(self.vehicle.state.p_ned)
+        f = self.flight
+        copy.deepcopy(f.vehicle).step(np.zeros(3), 0.0, True, True)
+        f.world.clearance(f.vehicle.state.p_ned)
 
     def run(self) -> None:
         self.warm_up()
         print(self.ready_line(), flush=True)
         wall0 = time.monotonic()
+        f, tel = self.flight, self.telemetry
         socks = [lk.sock for lk in self.links.values()]
         faulty = [lk for lk in self.links.values() if lk.fault_in is not None]
         polled: list = []  # what the spinner's last poll found ready
@@ -571,15 +389,15 @@ class Simulator:
             if self.cfg.lockstep:
                 # no HEARTBEAT for 1 s of wall time (the clock stands still, or runs slower than
                 # real time): one more, so clients can discover and keep the vehicle
-                if now - self.last_hb_wall >= 1.0:
-                    self.send_heartbeat()
-                timeout = max(0.0, self.last_hb_wall + 1.0 - time.monotonic())
+                if now - tel.last_hb_wall >= 1.0:
+                    tel.send_heartbeat()
+                timeout = max(0.0, tel.last_hb_wall + 1.0 - time.monotonic())
             else:
                 n = 0
-                while (self.n_steps + 1) * self.dt <= now - wall0 and n < 25:
+                while (f.n_steps + 1) * f.dt <= now - wall0 and n < 25:
                     self.step()
                     n += 1
-                timeout = max(0.0, (self.n_steps + 1) * self.dt - (time.monotonic() - wall0))
+                timeout = max(0.0, (f.n_steps + 1) * f.dt - (time.monotonic() - wall0))
             for lk in faulty:
                 t_rel = lk.next_release()
                 if t_rel is not None:

@@ -76,6 +76,12 @@ class Commander:
             return mv.MAV_STATE_CRITICAL
         return mv.MAV_STATE_ACTIVE if self.armed else mv.MAV_STATE_STANDBY
 
+    def prearm_ok(self, t: float) -> bool:
+        """SYS_STATUS's pre-arm bit: not crashed, no RC mode, and in Offboard a live setpoint stream."""
+        if self.crashed or self.mode in px4.RC_MODES:
+            return False
+        return self.mode != "OFFBOARD" or self.stream_live(t)
+
     def stream_live(self, t: float) -> bool:
         return (self.last_setpoint_t is not None
                 and t - self.last_setpoint_t <= float(self.params["COM_OF_LOSS_T"]))

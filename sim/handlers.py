@@ -1,8 +1,17 @@
 """Incoming MAVLink: commands (COMMAND_LONG/INT, each ACKed to its sender), setpoints, parameters,
-PING/TIMESYNC, the mission protocol (sim/mission.py). Messages for other systems/components are ignored."""
+PING/TIMESYNC, the mission protocol (sim/mission.py). Messages for other systems/components are ignored.
+
+What the handlers see is `HandlerParts`, never the Simulator: the commander, the vehicle part
+(`flight`: clock, estimate, home, grounded), the parameters, the telemetry part (streams on
+request, their intervals), the links (replies to a sender), the notices (STATUSTEXT, the commander's
+queued EVENTs), the mission store, the truth log, and three functions of the composition: the
+setpoint input (sim/lockstep.py), the sender check, and what a parameter change re-applies.
+"""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Callable
 
 from mavlink_px4 import obstacle_distance as od
 from offboard import px4
@@ -26,9 +35,25 @@ def _num(x) -> float:
         return float("nan")
 
 
+@dataclass
+class HandlerParts:
+    commander: object                      # sim/commander.py's Commander
+    flight: object                         # sim/flight.py's Flight: t_sim, estimate(), home_ned, grounded
+    params: object                         # sim/params.py's Params
+    telemetry: object                      # sim/telemetry.py's Streams
+    links: dict                            # name -> sim/transport.py's Link
+    notices: object                        # sim/notices.py's Notices
+    mission: object                        # sim/mission.py's MissionStore
+    log: object                            # sim/truthlog.py's TruthLog
+    obstacle_distance: object              # sim/shown.py's ObstacleDistanceSeen
+    on_setpoint: Callable[[object, str], None]
+    sender_ok: Callable[[object], bool] = lambda msg: True
+    param_changed: Callable[[str], None] = lambda name: None
+
+
 class Handlers:
-    def __init__(self, sim):
-        self.sim = sim
+    def __init__(self, parts: HandlerParts):
+        self.p = parts
 
     def handle(self, msg, link: str, addr) -> None:
         t = msg.get_type()
@@ -38,17 +63,17 @@ class Handlers:
         tgt = getattr(msg, "target_system", 0)
         if t not in ("PING",) and tgt not in (0, SYSID):
             return
-        if t in CONTROL_MESSAGES and not self.sim.sender_ok(msg):
+        if t in CONTROL_MESSAGES and not self.p.sender_ok(msg):
             return                 # not from an expected sender: counted, logged, no answer
         fn(msg, link, addr)
 
     # --- helpers -------------------------------------------------------------------------------
     def ack(self, msg, link, addr, command: int, result: int) -> None:
         a = mv.MAVLink_command_ack_message(command, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent())
-        self.sim.links[link].send(a, addr)
+        self.p.links[link].send(a, addr)
 
     def _param_value(self, name: str):
-        p = self.sim.params
+        p = self.p.params
         return mv.MAVLink_param_value_message(name.encode(), p.wire_value(name), p.spec(name).ptype,
                                               len(p.names), p.index(name))
 
@@ -56,7 +81,7 @@ class Handlers:
     def on_set_attitude_target(self, msg, link, addr) -> None:
         if msg.target_component not in (0, COMPID):
             return
-        self.sim.on_setpoint(msg, link)
+        self.p.on_setpoint(msg, link)
 
     def on_obstacle_distance(self, msg, link, addr) -> None:
         """PX4 publishes it for Collision Prevention (uORB obstacle_distance); here it is kept
@@ -64,9 +89,9 @@ class Handlers:
         try:
             _, r = od.decode(msg)
         except ValueError:
-            self.sim.obstacle_distance.invalid += 1
+            self.p.obstacle_distance.invalid += 1
             return
-        self.sim.obstacle_distance.seen(self.sim.t_sim, r, int(msg.frame))
+        self.p.obstacle_distance.seen(self.p.flight.t_sim, r, int(msg.frame))
 
     # --- commands ---------------------------------------------------------------------------------
     def on_command_long(self, msg, link, addr) -> None:
@@ -83,17 +108,18 @@ class Handlers:
         self.command(msg, link, addr, msg.command, p)
 
     def command(self, msg, link, addr, command: int, p: list) -> None:
-        sim, c = self.sim, self.sim.commander
-        t = sim.t_sim
-        sim.log.event(f"command {command} from {msg.get_srcSystem()}/{msg.get_srcComponent()} on {link}")
+        parts, c = self.p, self.p.commander
+        t = parts.flight.t_sim
+        parts.log.event(f"command {command} from {msg.get_srcSystem()}/{msg.get_srcComponent()} on {link}")
         if command == CMD_ARM_DISARM:
             force = abs(p[1] - px4.FORCE_MAGIC) < 0.5
             res = c.arm(t, force) if p[0] >= 0.5 else c.disarm(t, force)
             if res == cmdr.ACCEPTED and c.armed and p[0] >= 0.5:
-                est = sim.estimate()                 # PX4 sets home from its estimate
-                sim.home_ned[:2] = est.p_ned[:2]
-                if sim.profile.is_multicopter and sim.vehicle.grounded:
-                    sim.home_ned[2] = est.p_ned[2]
+                f = parts.flight
+                est = f.estimate()                   # PX4 sets home from its estimate
+                f.home_ned[:2] = est.p_ned[:2]
+                if f.is_multicopter and f.grounded:
+                    f.home_ned[2] = est.p_ned[2]
         elif command == CMD_DO_SET_MODE:
             self.ack(msg, link, addr, command, cmdr.ACCEPTED)  # the MAVLink layer's immediate ACK
             res = self._set_mode(p)
@@ -110,40 +136,39 @@ class Handlers:
         elif command in (CMD_REQUEST_MESSAGE, CMD_REQUEST_AUTOPILOT_CAPABILITIES):
             mid = mv.MAVLINK_MSG_ID_AUTOPILOT_VERSION if command == CMD_REQUEST_AUTOPILOT_CAPABILITIES else p[0]
             name = telemetry.NAMES.get(int(mid)) if math.isfinite(mid) else None
-            name = name if name and self._has(name) else None
+            name = name if name and parts.telemetry.has(name) else None
             res = cmdr.ACCEPTED if name or (math.isfinite(mid) and int(mid) == 0) else cmdr.UNSUPPORTED
             self.ack(msg, link, addr, command, res)
             if name:
-                sim.send_stream(link, name, addr)
+                parts.telemetry.send_stream(link, name, addr)
             elif res == cmdr.ACCEPTED:
-                sim.links[link].send(telemetry.heartbeat(sim), addr)
+                parts.links[link].send(parts.telemetry.heartbeat(), addr)
             return
         else:
             res = cmdr.UNSUPPORTED
-        sim.flush_events()
-        sim.log.event(f"ack {command} result {res}")
+        parts.notices.flush(c.events, t)
+        parts.log.event(f"ack {command} result {res}")
         self.ack(msg, link, addr, command, res)
 
     def _set_mode(self, p: list) -> int:
-        sim = self.sim
         if not all(math.isfinite(x) for x in p[:3]) or not (int(p[0]) & px4.MODE_FLAG_CUSTOM_MODE_ENABLED):
             return cmdr.DENIED
         name = px4.mode_name(px4.encode_custom_mode(int(p[1]) & 0xFF, int(p[2]) & 0xFF))
-        return sim.commander.request_mode(name, sim.t_sim)
+        return self.p.commander.request_mode(name, self.p.flight.t_sim)
 
     def _takeoff(self, alt_amsl: float) -> int:
-        sim = self.sim
-        if not sim.profile.is_multicopter:
+        parts = self.p
+        if not parts.flight.is_multicopter:
             return cmdr.DENIED
         default_alt = True
         if math.isfinite(alt_amsl):
-            rel = alt_amsl - (telemetry.ALT0_M - sim.home_ned[2])
+            rel = alt_amsl - (telemetry.ALT0_M - parts.flight.home_ned[2])
             if rel > 0.5:
-                sim.params.set("MIS_TAKEOFF_ALT", round(rel, 3))
+                parts.params.set("MIS_TAKEOFF_ALT", round(rel, 3))
                 default_alt = False
-        res = sim.commander.request_mode("AUTO.TAKEOFF", sim.t_sim)
+        res = parts.commander.request_mode("AUTO.TAKEOFF", parts.flight.t_sim)
         if res == cmdr.ACCEPTED and default_alt:
-            sim.commander.event("navigator_takeoff_default_alt", float(sim.params["MIS_TAKEOFF_ALT"]))
+            parts.commander.event("navigator_takeoff_default_alt", float(parts.params["MIS_TAKEOFF_ALT"]))
         return res
 
     def _set_interval(self, link: str, mid: float, interval_us: float) -> int:
@@ -152,15 +177,10 @@ class Handlers:
         if int(mid) == 0:  # HEARTBEAT stays at 1 Hz, as PX4's
             return cmdr.ACCEPTED
         name = telemetry.NAMES.get(int(mid))
-        if name is None or name in telemetry.REQUEST_ONLY or not self._has(name):
+        if name is None or name in telemetry.REQUEST_ONLY or not self.p.telemetry.has(name):
             return cmdr.UNSUPPORTED
-        self.sim.sched[link].set_interval(name, interval_us, self.sim.t_sim)
+        self.p.telemetry.sched[link].set_interval(name, interval_us, self.p.flight.t_sim)
         return cmdr.ACCEPTED
-
-    def _has(self, name: str) -> bool:
-        if name == "DISTANCE_SENSOR":
-            return self.sim.profile.rangefinder_max_m > 0
-        return name != "ODOMETRY" or self.sim.cfg.odometry
 
     def on_set_mode(self, msg, link, addr) -> None:
         """The legacy SET_MODE message (MAVProxy): answered with one COMMAND_ACK for DO_SET_MODE."""
@@ -170,8 +190,8 @@ class Handlers:
 
     # --- parameters -------------------------------------------------------------------------------
     def on_param_request_list(self, msg, link, addr) -> None:
-        for name in self.sim.params.names:
-            self.sim.links[link].send(self._param_value(name), addr)
+        for name in self.p.params.names:
+            self.p.links[link].send(self._param_value(name), addr)
 
     def _param_name(self, raw) -> str:
         if isinstance(raw, bytes):
@@ -179,7 +199,7 @@ class Handlers:
         return str(raw).split("\x00")[0]
 
     def on_param_request_read(self, msg, link, addr) -> None:
-        p = self.sim.params
+        p = self.p.params
         if msg.param_index >= 0:
             if msg.param_index >= len(p.names):
                 return
@@ -188,60 +208,60 @@ class Handlers:
             name = self._param_name(msg.param_id)
             if name not in p:
                 return
-        self.sim.links[link].send(self._param_value(name), addr)
+        self.p.links[link].send(self._param_value(name), addr)
 
     def on_param_set(self, msg, link, addr) -> None:
-        p, name = self.sim.params, self._param_name(msg.param_id)
+        p, name = self.p.params, self._param_name(msg.param_id)
         if name not in p:
             return
         try:
             p.set(name, p.from_wire(name, msg.param_value, msg.param_type))
-            self.sim.param_changed(name)
-            self.sim.log.event(f"param {name}={p[name]}")
+            self.p.param_changed(name)
+            self.p.log.event(f"param {name}={p[name]}")
         except ParamError as exc:
-            self.sim.statustext(4, f"param set rejected: {exc}")
-        for lk in self.sim.links.values():  # PX4 broadcasts the new value
+            self.p.notices.statustext(4, f"param set rejected: {exc}")
+        for lk in self.p.links.values():  # PX4 broadcasts the new value
             lk.send(self._param_value(name))
 
     # --- misc ---------------------------------------------------------------------------------------
     def on_ping(self, msg, link, addr) -> None:
         if msg.target_system == 0:
             reply = mv.MAVLink_ping_message(msg.time_usec, msg.seq, msg.get_srcSystem(), msg.get_srcComponent())
-            self.sim.links[link].send(reply, addr)
+            self.p.links[link].send(reply, addr)
 
     def on_timesync(self, msg, link, addr) -> None:
         if msg.tc1 == 0:
-            now_ns = int(self.sim.t_sim * 1e9)
-            self.sim.links[link].send(mv.MAVLink_timesync_message(now_ns, msg.ts1), addr)
+            now_ns = int(self.p.flight.t_sim * 1e9)
+            self.p.links[link].send(mv.MAVLink_timesync_message(now_ns, msg.ts1), addr)
 
     def on_request_event(self, msg, link, addr) -> None:
         """REQUEST_EVENT: the held EVENTs again, or RESPONSE_EVENT_ERROR (sim/events.py)."""
         if msg.target_component not in (0, COMPID):
             return
-        for m in self.sim.event_sender.request(msg.first_sequence, msg.last_sequence,
+        for m in self.p.notices.events.request(msg.first_sequence, msg.last_sequence,
                                                (msg.get_srcSystem(), msg.get_srcComponent())):
-            self.sim.links[link].send(m, addr)
+            self.p.links[link].send(m, addr)
 
     # --- missions (sim/mission.py) ------------------------------------------------------------
     def _mission(self, fn, msg, link, addr) -> None:
         if getattr(msg, "target_component", 0) not in (0, COMPID):
             return
-        fn(msg, lambda m: self.sim.links[link].send(m, addr))
+        fn(msg, lambda m: self.p.links[link].send(m, addr))
 
     def on_mission_count(self, msg, link, addr) -> None:
-        self._mission(self.sim.mission.on_count, msg, link, addr)
+        self._mission(self.p.mission.on_count, msg, link, addr)
 
     def on_mission_item_int(self, msg, link, addr) -> None:
-        self._mission(self.sim.mission.on_item, msg, link, addr)
+        self._mission(self.p.mission.on_item, msg, link, addr)
 
     def on_mission_request_list(self, msg, link, addr) -> None:
-        self._mission(self.sim.mission.on_request_list, msg, link, addr)
+        self._mission(self.p.mission.on_request_list, msg, link, addr)
 
     def on_mission_request_int(self, msg, link, addr) -> None:
-        self._mission(self.sim.mission.on_request, msg, link, addr)
+        self._mission(self.p.mission.on_request, msg, link, addr)
 
     def on_mission_request(self, msg, link, addr) -> None:
-        self._mission(self.sim.mission.on_request, msg, link, addr)
+        self._mission(self.p.mission.on_request, msg, link, addr)
 
     def on_mission_clear_all(self, msg, link, addr) -> None:
-        self._mission(self.sim.mission.on_clear_all, msg, link, addr)
+        self._mission(self.p.mission.on_clear_all, msg, link, addr)

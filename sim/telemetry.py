@@ -1,16 +1,22 @@
-"""Telemetry streams per link, scheduled on the simulator's clock, and message builders.
+"""The telemetry part: streams per link, scheduled on the simulator's clock, and message builders.
 
 Rates are changed with SET_MESSAGE_INTERVAL (interval_us: -1 off, 0 default). HEARTBEAT stays at
 1 Hz whatever is asked (PX4 does the same). GLOBAL_POSITION_INT / HOME_POSITION come from a fixed
 geodetic origin (PX4 SIH's default, Zurich) at local NED (0, 0, 0).
+
+What it sees: a `FlightView` (the vehicle part's clock, estimate, home, command, battery and
+rangefinder; sim/flight.py's `Flight` is one), the commander (armed, mode, landed state, pre-arm),
+and, for `Streams`, the links it sends on. Never the Simulator.
 """
 from __future__ import annotations
 
 import math
+import time
+from typing import Protocol
 
 import numpy as np
 
-from offboard import frames
+from offboard import frames, px4
 from sim.transport import mavlink2 as mv
 
 LAT0_DEG, LON0_DEG, ALT0_M = 47.397742, 8.545594, 488.0
@@ -105,9 +111,22 @@ class Schedule:
         return out
 
 
-def build(name: str, sim) -> object:
-    """One MAVLink message describing the simulator's current state as its estimator reports it."""
-    s, t = sim.estimate(), sim.t_sim
+class FlightView(Protocol):
+    """What telemetry reads of the vehicle part (sim/flight.py)."""
+    t_sim: float
+    home_ned: np.ndarray
+    thrust_cmd: float
+    rangefinder_max_m: float
+
+    def estimate(self): ...
+    def rangefinder_cm(self) -> int: ...
+    def battery_mv(self) -> int: ...
+    def battery_pct(self) -> int: ...
+
+
+def build(name: str, flight: FlightView, commander) -> object:
+    """One MAVLink message describing the vehicle's current state as its estimator reports it."""
+    s, t = flight.estimate(), flight.t_sim
     tb = int(round(t * 1000))
     R = s.R_ned_frd
     w = s.omega_frd
@@ -126,38 +145,38 @@ def build(name: str, sim) -> object:
                                            NO_COVARIANCE, NO_COVARIANCE, 0, ESTIMATOR_TYPE, 100)
     if name == "GLOBAL_POSITION_INT":
         lat, lon, alt = ned_to_geodetic(s.p_ned)
-        rel = int(round((sim.home_ned[2] - s.p_ned[2]) * 1000))
+        rel = int(round((flight.home_ned[2] - s.p_ned[2]) * 1000))
         yaw = frames.euler_frd_from_rot(R)[2]
         hdg = int(round(math.degrees(yaw) % 360.0 * 100)) % 36000
         v = np.clip(np.round(s.v_ned * 100), -32767, 32767).astype(int)
         return mv.MAVLink_global_position_int_message(tb, lat, lon, alt, rel, *v.tolist(), hdg)
     if name == "HOME_POSITION":
-        lat, lon, alt = ned_to_geodetic(sim.home_ned)
-        return mv.MAVLink_home_position_message(lat, lon, alt, *sim.home_ned, [1.0, 0.0, 0.0, 0.0],
+        lat, lon, alt = ned_to_geodetic(flight.home_ned)
+        return mv.MAVLink_home_position_message(lat, lon, alt, *flight.home_ned, [1.0, 0.0, 0.0, 0.0],
                                                 0.0, 0.0, 0.0, int(round(t * 1e6)))
     if name == "GPS_GLOBAL_ORIGIN":     # the EKF origin: local NED (0, 0, 0)
         lat, lon, alt = ned_to_geodetic(np.zeros(3))
         return mv.MAVLink_gps_global_origin_message(lat, lon, alt, int(round(t * 1e6)))
     if name == "SYS_STATUS":
-        health = SENSORS | (PREARM_BIT if sim.prearm_ok() else 0)
+        health = SENSORS | (PREARM_BIT if commander.prearm_ok(t) else 0)
         return mv.MAVLink_sys_status_message(SENSORS | PREARM_BIT, SENSORS | PREARM_BIT, health, 100,
-                                             sim.battery_mv(), 500 if sim.commander.armed else 0,
-                                             sim.battery_pct(), 0, 0, 0, 0, 0, 0)
+                                             flight.battery_mv(), 500 if commander.armed else 0,
+                                             flight.battery_pct(), 0, 0, 0, 0, 0, 0)
     if name == "EXTENDED_SYS_STATE":
-        return mv.MAVLink_extended_sys_state_message(0, sim.commander.landed_state)
+        return mv.MAVLink_extended_sys_state_message(0, commander.landed_state)
     if name == "BATTERY_STATUS":
-        cells = [sim.battery_mv() // 4] * 4 + [65535] * 6
-        return mv.MAVLink_battery_status_message(0, 1, 3, 2500, cells, 500 if sim.commander.armed else 0,
-                                                 -1, -1, sim.battery_pct())
+        cells = [flight.battery_mv() // 4] * 4 + [65535] * 6
+        return mv.MAVLink_battery_status_message(0, 1, 3, 2500, cells, 500 if commander.armed else 0,
+                                                 -1, -1, flight.battery_pct())
     if name == "VFR_HUD":
         yaw = frames.euler_frd_from_rot(R)[2]
         gs = float(np.linalg.norm(s.v_ned[:2]))
-        thr = int(round(100 * sim.thrust_cmd)) if sim.commander.armed else 0
+        thr = int(round(100 * flight.thrust_cmd)) if commander.armed else 0
         return mv.MAVLink_vfr_hud_message(gs, gs, int(math.degrees(yaw) % 360), thr,
                                           ALT0_M - s.p_ned[2], -s.v_ned[2])
     if name == "DISTANCE_SENSOR":    # SIH's downward rangefinder: the true height over the flat ground
-        return mv.MAVLink_distance_sensor_message(tb, 0, int(round(sim.profile.rangefinder_max_m * 100)),
-                                                  sim.rangefinder_cm(), mv.MAV_DISTANCE_SENSOR_LASER, 0,
+        return mv.MAVLink_distance_sensor_message(tb, 0, int(round(flight.rangefinder_max_m * 100)),
+                                                  flight.rangefinder_cm(), mv.MAV_DISTANCE_SENSOR_LASER, 0,
                                                   mv.MAV_SENSOR_ROTATION_PITCH_270, 0)
     if name == "AUTOPILOT_VERSION":
         # MISSION_FLOAT|PARAM_FLOAT|MISSION_INT|COMMAND_INT|PARAM_ENCODE_BYTEWISE|SET_ATTITUDE_TARGET|
@@ -169,8 +188,61 @@ def build(name: str, sim) -> object:
     raise KeyError(name)
 
 
-def heartbeat(sim) -> object:
-    from offboard import px4
-    c = sim.commander
-    return mv.MAVLink_heartbeat_message(sim.mav_type, 12, px4.base_mode_flags(c.armed, c.mode),
+def heartbeat(mav_type: int, c) -> object:
+    """HEARTBEAT of the commander's state (c: sim/commander.py's Commander)."""
+    return mv.MAVLink_heartbeat_message(mav_type, 12, px4.base_mode_flags(c.armed, c.mode),
                                         c.custom_mode(), c.system_status(), 3)
+
+
+class Streams:
+    """What each link is sent, when: its Schedule, the 1 Hz HEARTBEAT, a stream on request. The
+    streams a vehicle lacks (`odometry` False: --no-odometry; no rangefinder) are off and refused."""
+
+    def __init__(self, links: dict, flight: FlightView, commander, mav_type: int, *, odometry: bool = True):
+        self.links, self.flight, self.commander, self.mav_type = links, flight, commander, mav_type
+        self.odometry = odometry
+        self.sched = {k: Schedule(k) for k in links}
+        if not odometry:
+            for sch in self.sched.values():
+                sch.disable("ODOMETRY")
+        if flight.rangefinder_max_m <= 0:
+            for sch in self.sched.values():
+                sch.disable("DISTANCE_SENSOR")
+        self.next_hb = 0.0                       # simulated time of the next 1 Hz HEARTBEAT
+        self.last_hb_wall = -1e9                 # wall time of the last one (lockstep keeps 1 Hz of it)
+
+    def has(self, name: str) -> bool:
+        """Whether this vehicle has the stream (a request for one it lacks is UNSUPPORTED)."""
+        if name == "DISTANCE_SENSOR":
+            return self.flight.rangefinder_max_m > 0
+        return name != "ODOMETRY" or self.odometry
+
+    def heartbeat(self) -> object:
+        return heartbeat(self.mav_type, self.commander)
+
+    def send_heartbeat(self) -> None:
+        self.last_hb_wall = time.monotonic()
+        hb = self.heartbeat()
+        for link in self.links.values():
+            link.send(hb)
+
+    def send_stream(self, link_name: str, name: str, addr=None) -> None:
+        self.links[link_name].send(build(name, self.flight, self.commander), addr)
+
+    def heartbeat_due(self, t: float) -> None:
+        if t + 1e-9 >= self.next_hb:        # 1 Hz of simulated time, as PX4 in lockstep
+            self.send_heartbeat()
+            self.next_hb += 1.0
+
+    def send_due(self, t: float, step_end: tuple | None) -> None:
+        """The streams due at t; during a lockstep advance ending at `step_end` (link, t), that
+        link's step-done message is left for the end (it carries that instant)."""
+        for name, sched in self.sched.items():
+            due = sched.due(t)
+            if not due:
+                continue
+            end = step_end
+            skip = sched.step_done() if end is not None and name == end[0] and t + 1e-9 >= end[1] else ()
+            for stream in due:
+                if stream not in skip:
+                    self.send_stream(name, stream)

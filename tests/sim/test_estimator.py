@@ -112,10 +112,10 @@ def _sim(tmp_path, map_text=None, **kw):
 
 
 def test_vehicle_defaults_and_override(tmp_path):
-    assert _sim(tmp_path).estimator.on                              # px4_sih_quadx: on
-    assert not _sim(tmp_path, vehicle="paper_quadrotor").estimator.on
-    assert not _sim(tmp_path, estimator="off").estimator.on
-    assert _sim(tmp_path, vehicle="paper_quadrotor", estimator="px4_sih").estimator.on
+    assert _sim(tmp_path).flight.estimator.on                              # px4_sih_quadx: on
+    assert not _sim(tmp_path, vehicle="paper_quadrotor").flight.estimator.on
+    assert not _sim(tmp_path, estimator="off").flight.estimator.on
+    assert _sim(tmp_path, vehicle="paper_quadrotor", estimator="px4_sih").flight.estimator.on
 
 
 class _PushedEast(Estimator):
@@ -134,14 +134,15 @@ def test_collision_check_and_truth_log_use_the_truth(tmp_path):
     log = tmp_path / "truth.csv"
     sim = _sim(tmp_path, sphere, airborne=True, start=(0.0, 0.0, 3.0), truth_log=str(log))
     try:
-        sim.estimator = _PushedEast(PX4_SIH, 1, sim.dt, 40.0)
-        sim.estimator.level = 1.0
+        f = sim.flight                                          # the vehicle part (sim/flight.py)
+        f.estimator = _PushedEast(PX4_SIH, 1, f.dt, 40.0)
+        f.estimator.level = 1.0
         for _ in range(250):                                     # 1 s of Hold on the estimate
             sim.step()
-        est, true = sim.estimate(), sim.vehicle.state
+        est, true = f.estimate(), f.vehicle.state
         assert np.allclose(est.p_ned, true.p_ned + [0, 1.5, 0])
-        assert sim.collisions == 0 and sim.clearance > 0.2
-        msg = telemetry.build("LOCAL_POSITION_NED", sim)
+        assert f.collisions == 0 and f.clearance > 0.2
+        msg = telemetry.build("LOCAL_POSITION_NED", f, sim.commander)
         assert msg.y == pytest.approx(est.p_ned[1], abs=1e-5)
     finally:
         sim.close()

@@ -18,8 +18,8 @@ def _sim(tmp_path, map_path=None):
 def test_touchdown_speed_decides_crash_or_landing(tmp_path, v_ned, strike):
     s = _sim(tmp_path)
     try:
-        s.vehicle.state.p_ned[:] = [0.0, 0.0, -0.005]
-        s.vehicle.state.v_ned[:] = v_ned
+        s.flight.vehicle.state.p_ned[:] = [0.0, 0.0, -0.005]
+        s.flight.vehicle.state.v_ned[:] = v_ned
         for _ in range(5):
             s.step()
         summary = s.summary()
@@ -37,10 +37,10 @@ def test_floor_follows_the_maps_ground(tmp_path):
     s = Simulator(SimConfig(vehicle="px4_sih_quadx", map=str(p), start=(0.0, 0.0, 0.0),
                             api_port=0, api_listen=0, gcs_port=0, gcs_listen=0))
     try:
-        assert s.vehicle.state.p_ned[2] == 1.0 and s.vehicle.grounded   # on the ground, 1 m down
+        assert s.flight.vehicle.state.p_ned[2] == 1.0 and s.flight.vehicle.grounded   # on the ground, 1 m down
         for _ in range(10):
             s.step()
-        assert s.vehicle.state.p_ned[2] == 1.0 and s.summary()["collisions"] == 0
+        assert s.flight.vehicle.state.p_ned[2] == 1.0 and s.summary()["collisions"] == 0
     finally:
         for lk in s.links.values():
             lk.sock.close()
