@@ -12,6 +12,8 @@ whitelists: what a layer may import is listed; anything else fails, naming the f
   both sides may use them;
 - the simulator imports the standard library, numpy, numba, yaml, pymavlink, mavlink_px4, itself
   and the neutral modules: never the companion's law, link, mission, daemon, CLI;
+- the simulator's parts (every sim module but sim/app.py, the composition, and sim/__main__.py)
+  never import sim/app.py, and sim/app.py hands no call `self`: no part takes the whole Simulator;
 - the companion (offboard, benchmarks) never imports the simulator (it starts it as a process);
   two benchmarks, benchmarks/simcycle.py (the simulator's half of a cycle) and
   benchmarks/simsensors.py (the simulator's sensors), are run as processes of their own and import
@@ -135,6 +137,47 @@ def test_neutral_modules_import_nothing_of_either_side(path):
 def test_simulator_imports_only_itself_and_the_neutral_modules(path):
     bad = _bad(path, SIM_ALLOWED)
     assert not bad, f"{_ids(path)} imports {sorted(bad)}"
+
+
+SIM_WHOLE = {"sim.app", "sim.__main__"}       # the composition (Simulator) and its command line
+SIM_PARTS_NAMED = ("sim/handlers.py", "sim/telemetry.py")    # issue 19: they took the whole Simulator
+
+
+def _sim_parts() -> list[Path]:
+    return [p for p in sources("sim") if p.name not in ("app.py", "__main__.py")]
+
+
+@pytest.mark.parametrize("path", _sim_parts(), ids=_ids)
+def test_no_simulator_part_takes_the_whole(path):
+    """The simulator's parts (docs/ARCHITECTURE.md, "The simulator's parts") never import the
+    composition: each sees only what it is handed (the handlers a HandlerParts, telemetry a
+    FlightView and the commander)."""
+    bad = {n for n in imports_of(path) if covered(n, SIM_WHOLE)}
+    assert not bad, f"{_ids(path)} imports {sorted(bad)}: hand it the parts it needs instead"
+
+
+def test_the_simulator_parts_rule_covers_handlers_and_telemetry():
+    assert {str(p.relative_to(REPO)) for p in _sim_parts()} >= set(SIM_PARTS_NAMED)
+
+
+def _calls_given_self(path: Path) -> list[int]:
+    """Lines of calls that pass `self` itself (not one of its attributes) as an argument."""
+    return [n.lineno for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Call)
+            and any(isinstance(a, ast.Name) and a.id == "self" for a in [*n.args, *(k.value for k in n.keywords)])]
+
+
+def test_the_simulator_hands_no_part_the_whole():
+    """sim/app.py passes its parts, or its bound methods, never the Simulator itself."""
+    lines = _calls_given_self(REPO / "sim/app.py")
+    assert not lines, f"sim/app.py:{lines} passes self"
+
+
+def test_the_simulator_parts_checks_see_a_violation(tmp_path):
+    root = _plant(tmp_path, {"sim/__init__.py": "", "sim/app.py": "class Simulator:\n    pass\n",
+                             "sim/handlers.py": "def f():\n    from sim.app import Simulator\n",
+                             "sim/wire.py": "class S:\n    def __init__(self):\n        self.h = H(self)\n"})
+    assert covered(next(iter(imports_of(root / "sim/handlers.py", "sim"))), SIM_WHOLE)
+    assert _calls_given_self(root / "sim/wire.py") == [3]
 
 
 def simulator_imports(root: Path, folders=("offboard", "benchmarks")) -> list[str]:
