@@ -7,7 +7,8 @@ module that sees them all, and no part imports it:
 - telemetry (sim/telemetry.py `Streams`) and notices (sim/notices.py: STATUSTEXT, EVENTs);
 - the setpoint input and lockstep (sim/lockstep.py `Lockstep`);
 - the MAVLink handlers (sim/handlers.py, on a `HandlerParts` bundle);
-- the transport (sim/transport.py `Link`, one per port pair).
+- the transport (sim/transport.py `Link`, one per port pair) and its robustness (sim/robustness.py:
+  faults and signing on the links, the sender `Gate`).
 
 `step` is one physics step: the parts called in a fixed order. `run` is the loop on the links.
 Real time: simulated time follows the wall clock. Lockstep (docs/CONTRACTS.md): simulated time
@@ -38,8 +39,9 @@ from sim.lockstep import Lockstep
 from sim.mission import MissionStore
 from sim.navigator import Navigator, attitude_rates
 from sim.notices import Notices
-from sim.params import RATE_MAX_NAMES, RATE_PID_NAMES, Params
+from sim.params import RATE_MAX_NAMES, RATE_PID_NAMES, vehicle_params
 from sim.profile import AXES, load_profile
+from sim.robustness import Gate, setup_links
 from sim.shown import ObstacleDistanceSeen
 from sim.telemetry import Streams
 from sim.transport import Link, mavlink2 as mv
@@ -122,7 +124,7 @@ class Simulator:
             p0[2] = gz
         if self.map is not None:
             check_point_free(self.map, frames.ned_to_map(p0, frame), "--start", "X Y Z", veh.radius_m)
-        self.params = self._params()
+        self.params = vehicle_params(self.profile, cfg.params)
         # what PARAM_VALUE says (float32) is the limit: the companion reads the same number
         rate_max = np.radians([float(np.float32(self.params[n])) for n in RATE_MAX_NAMES])
         vehicle = VehicleModel(self.profile, p0, ground_z_ned=gz if mc else 0.0)
@@ -164,11 +166,9 @@ class Simulator:
                                  odometry=cfg.odometry)
         self.spinner = Spinner(cfg.lockstep_spin_s) if cfg.lockstep and cfg.lockstep_spin_s > 0 else None
         self._await_offboard = any(o.after for o in cfg.outages)
-        self.rejected_sender = 0
         self.obstacle_distance = ObstacleDistanceSeen()   # what the companion shows PX4 (OBSTACLE_DISTANCE)
-        self.signing_notes = 0
-        self._last_sign_note = -1e9
-        sim_delay = self._setup_robustness(cfg)
+        self.gate = Gate(self.log, self.notices.statustext, cfg.accept_sysids, cfg.accept_compids)
+        sim_delay = setup_links(self.links, cfg, self.gate.on_signing_reject)
         self.lockstep = Lockstep(self.flight, self.commander, self.telemetry, self.links, self.log,
                                  self.notices.statustext, self.step, rate_max=rate_max,
                                  thrust_range=(veh.thrust_min, veh.thrust_max), lockstep=cfg.lockstep,
@@ -178,7 +178,7 @@ class Simulator:
             commander=self.commander, flight=self.flight, params=self.params, telemetry=self.telemetry,
             links=self.links, notices=self.notices, mission=self.mission, log=self.log,
             obstacle_distance=self.obstacle_distance, on_setpoint=self.lockstep.on_setpoint,
-            sender_ok=self.sender_ok, param_changed=self.param_changed))
+            sender_ok=self.gate.sender_ok, param_changed=self.param_changed))
         self.sensing = None
         if cfg.sense:
             from sim import sensing
@@ -193,69 +193,6 @@ class Simulator:
             world = self.map if self.map is not None else dataclasses.replace(
                 empty_map(), ground_z_ned=float(gz), ground_mode="file")
             self.sensing = sensing.SensorRig(ms, world, cfg.host, cfg.sensor_port, cfg.sensor_seed)
-
-    def _params(self) -> Params:
-        """PX4's parameters: the vehicle file's (hover, rate PIDs and limits, tilt), then --param."""
-        veh = self.profile.vehicle
-        params = Params()
-        if veh.hover_thrust > 0:
-            params.set("MPC_THR_HOVER", float(np.clip(veh.hover_thrust, 0.1, 0.8)))
-        for axis, pid in zip(AXES, self.profile.pid):
-            for term in ("p", "i", "d"):
-                params.set(RATE_PID_NAMES[(axis, term)], getattr(pid, term))
-        for name, r in zip(RATE_MAX_NAMES, veh.rate_max_radps):
-            params.set(name, float(np.float32(np.degrees(float(r)))))
-        params.set("MPC_TILTMAX_AIR", float(np.clip(getattr(veh, "tilt_max_deg", 45.0), 20.0, 89.0)))
-        for name, value in self.cfg.params:
-            params.set(name, value)
-        return params
-
-    def _setup_robustness(self, cfg: SimConfig) -> bool:
-        """Faults, outages and signing on the links; True if fault delays run on simulated time."""
-        from mavlink_px4 import adapter, signing
-        from sim import faults
-        clock = cfg.fault_delay_clock
-        if clock == "sim" and not cfg.lockstep:
-            raise ConfigError("--fault-delay-clock", "sim", "simulated-time delays need --lockstep")
-        sim_delay = cfg.lockstep and clock in ("auto", "sim")
-        spec_in, spec_out = cfg.fault_in or faults.FaultSpec(), cfg.fault_out or faults.FaultSpec()
-        for name, link in self.links.items():
-            if name in cfg.fault_links and (spec_in.active or spec_out.active or cfg.outages):
-                link.fault_in = faults.Channel(spec_in, cfg.fault_seed, f"{name}/in", cfg.outages,
-                                               wall_delay=not sim_delay)
-                link.fault_out = faults.Channel(spec_out, cfg.fault_seed, f"{name}/out", cfg.outages,
-                                                wall_delay=not sim_delay)
-            if cfg.signing_key is not None:
-                adapter.start_signing(link.mav, cfg.signing_key, link_id=1 if name == "api" else 2)
-                link.verifier = signing.Verifier(cfg.signing_key)
-                link.require_signing = cfg.require_signing
-                link.on_reject = self._on_signing_reject
-        return sim_delay
-
-    def _on_signing_reject(self, reason: str, msg, addr) -> None:
-        """Refused frame (--require-signing): counted by the link's Verifier; logged (the first
-        50 in the truth log, then a STATUSTEXT to the signed peers at most every 5 s)."""
-        self.signing_notes += 1
-        if self.signing_notes <= 50:
-            self.log.event(f"signing rejected: {reason} {msg.get_type()} from "
-                           f"{msg.get_srcSystem()}/{msg.get_srcComponent()} {addr[0]}:{addr[1]}")
-        now = time.monotonic()
-        if now - self._last_sign_note >= 5.0:
-            self._last_sign_note = now
-            self.notices.statustext(4, f"Signing: {self.signing_notes} frames rejected")
-
-    def sender_ok(self, msg) -> bool:
-        """Commands, setpoints and parameter changes only from the expected senders
-        (never from our own 1/1)."""
-        src = (msg.get_srcSystem(), msg.get_srcComponent())
-        c = self.cfg
-        ok = src != (1, 1) and (not c.accept_sysids or src[0] in c.accept_sysids) and \
-            (not c.accept_compids or src[1] in c.accept_compids)
-        if not ok:
-            self.rejected_sender += 1
-            if self.rejected_sender <= 50:
-                self.log.event(f"sender rejected: {msg.get_type()} from {src[0]}/{src[1]}")
-        return ok
 
     def _apply_rate_gains(self) -> None:
         g = {term: [self.params[RATE_PID_NAMES[(a, term)]] for a in AXES] for term in ("p", "i", "d")}
@@ -351,7 +288,7 @@ class Simulator:
                 "bad_datagrams": sum(lk.rx_bad for lk in self.links.values()),
                 "send_errors": sum(lk.tx_errors for lk in self.links.values()),
                 "peers": {n: [list(a) for a in lk.peers] for n, lk in self.links.items()},
-                "rejected_sender": self.rejected_sender,
+                "rejected_sender": self.gate.rejected_sender,
                 "signing": ({n: dict(lk.verifier.counts, required=lk.require_signing)
                              for n, lk in self.links.items()} if self.cfg.signing_key is not None else None),
                 "faults": {n: {"in": lk.fault_in.stats.as_dict(), "out": lk.fault_out.stats.as_dict()}

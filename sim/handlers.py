@@ -4,8 +4,8 @@ PING/TIMESYNC, the mission protocol (sim/mission.py). Messages for other systems
 What the handlers see is `HandlerParts`, never the Simulator: the commander, the vehicle part
 (`flight`: clock, estimate, home, grounded), the parameters, the telemetry part (streams on
 request, their intervals), the links (replies to a sender), the notices (STATUSTEXT, the commander's
-queued EVENTs), the mission store, the truth log, and three functions of the composition: the
-setpoint input (sim/lockstep.py), the sender check, and what a parameter change re-applies.
+queued EVENTs), the mission store, the truth log, and three functions it is handed: the
+setpoint input (sim/lockstep.py), the sender check (sim/robustness.py), what a parameter change re-applies.
 """
 from __future__ import annotations
 

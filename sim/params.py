@@ -1,4 +1,5 @@
-"""PX4 parameters the simulator honours, with PX4's bytewise PARAM_VALUE encoding.
+"""PX4 parameters the simulator honours, with PX4's bytewise PARAM_VALUE encoding, and a vehicle's
+(`vehicle_params`: its profile's hover thrust, rate PIDs and limits, tilt, then --param).
 
 INT32 values travel as their 4 bytes reinterpreted as the float `param_value`
 (MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE), REAL32 values as plain floats.
@@ -9,10 +10,13 @@ import math
 import struct
 from dataclasses import dataclass
 
+import numpy as np
+
 from mavlink_px4.dialect import (
     MAV_PARAM_TYPE_INT32 as PARAM_TYPE_INT32,  # noqa: E402
     MAV_PARAM_TYPE_REAL32 as PARAM_TYPE_REAL32,  # noqa: E402
 )
+from sim.profile import AXES
 
 
 @dataclass
@@ -157,3 +161,21 @@ def parse_cli_param(text: str) -> tuple[str, float]:
         return name.strip(), float(val)
     except ValueError:
         raise ParamError(f"--param {text!r}: value {val!r} is not a number") from None
+
+
+def vehicle_params(profile, overrides=()) -> Params:
+    """PX4's parameters for a vehicle (sim/profile.py's SimProfile): the vehicle file's hover thrust,
+    rate PIDs and limits and tilt, then the (name, value) overrides (--param)."""
+    veh = profile.vehicle
+    params = Params()
+    if veh.hover_thrust > 0:
+        params.set("MPC_THR_HOVER", float(np.clip(veh.hover_thrust, 0.1, 0.8)))
+    for axis, pid in zip(AXES, profile.pid):
+        for term in ("p", "i", "d"):
+            params.set(RATE_PID_NAMES[(axis, term)], getattr(pid, term))
+    for name, r in zip(RATE_MAX_NAMES, veh.rate_max_radps):
+        params.set(name, float(np.float32(np.degrees(float(r)))))
+    params.set("MPC_TILTMAX_AIR", float(np.clip(getattr(veh, "tilt_max_deg", 45.0), 20.0, 89.0)))
+    for name, value in overrides:
+        params.set(name, value)
+    return params

@@ -28,6 +28,7 @@ from sim.mission import MissionStore  # noqa: E402
 from sim.notices import Notices  # noqa: E402
 from sim.params import RATE_MAX_NAMES, Params  # noqa: E402
 from sim.profile import load_profile  # noqa: E402
+from sim.robustness import Gate  # noqa: E402
 from sim.shown import ObstacleDistanceSeen  # noqa: E402
 from sim.telemetry import Streams  # noqa: E402
 from sim.transport import Link  # noqa: E402
@@ -257,10 +258,11 @@ def handled(links, peer):
     log = TruthLog(None)
     notices = Notices(links, log)
     ls = _lockstep(links, f, c, notes)
+    gate = Gate(log, notices.statustext)
     parts = HandlerParts(commander=c, flight=f, params=params, telemetry=tel, links=links, notices=notices,
                          mission=MissionStore(), log=log, obstacle_distance=ObstacleDistanceSeen(),
-                         on_setpoint=ls.on_setpoint, sender_ok=lambda msg: msg.get_srcSystem() != 1)
-    return Handlers(parts), parts, ls
+                         on_setpoint=ls.on_setpoint, sender_ok=gate.sender_ok)
+    return Handlers(parts), parts, ls, gate
 
 
 def _acks(peer, n):
@@ -268,7 +270,7 @@ def _acks(peer, n):
 
 
 def test_handlers_arm_sets_home_and_acks_the_sender(handled, peer):
-    h, parts, _ = handled
+    h, parts, _, _ = handled
     parts.flight.vehicle.state.p_ned[:] = [1.0, 2.0, 0.0]
     h.handle(wire(mv.MAVLink_command_long_message(1, 1, 400, 0, 1, 0, 0, 0, 0, 0, 0)), "api", peer.addr)
     assert parts.commander.armed and list(parts.flight.home_ned) == [1.0, 2.0, 0.0]
@@ -279,16 +281,16 @@ def test_handlers_arm_sets_home_and_acks_the_sender(handled, peer):
 
 
 def test_handlers_refuse_other_targets_and_unexpected_senders(handled, peer):
-    h, parts, _ = handled
+    h, parts, _, gate = handled
     arm = mv.MAVLink_command_long_message(7, 1, 400, 0, 1, 0, 0, 0, 0, 0, 0)  # for system 7
     h.handle(wire(arm), "api", peer.addr)
     h.handle(wire(mv.MAVLink_command_long_message(1, 1, 400, 0, 1, 0, 0, 0, 0, 0, 0), sender=(1, 1)),
              "api", peer.addr)
-    assert not parts.commander.armed
+    assert not parts.commander.armed and gate.rejected_sender == 1          # our own 1/1: counted, no answer
 
 
 def test_handlers_parameters_modes_intervals_and_setpoints(handled, peer):
-    h, parts, ls = handled
+    h, parts, ls, _ = handled
     h.handle(wire(mv.MAVLink_param_request_read_message(1, 1, b"COM_OF_LOSS_T", -1)), "api", peer.addr)
     pv = peer.datagram()[0]
     assert pv.get_type() == "PARAM_VALUE" and pv.param_id == "COM_OF_LOSS_T" and pv.param_value == 1.0
