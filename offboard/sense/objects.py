@@ -32,6 +32,12 @@ MIN_FILL = 0.45         # a component filling less of its rectangle is split alo
 MAX_SPLIT_DEPTH = 3
 GROUND_JOIN_M = 1.0     # a box whose lowest voxel is this close to the ground reaches it
 EIGHT = np.ones((3, 3), bool)
+FOUR = ndimage.generate_binary_structure(2, 1)
+ROUND_MIN_CELLS = 5     # a footprint of fewer cells stays a box (too few to tell a circle)
+ROUND_R_MAX = 1.0       # m: round objects wider than this stay boxes
+ROUND_RMS = 0.5         # voxels: the outline centres' rms distance from the fitted circle, at most
+ROUND_BOX_RATIO = 0.5   # ... and their rms distance from the box's faces at least this times that
+ROUND_PAD = 0.25        # voxels: the capsule's radius beyond the fitted circle's
 SHRINK_FLOOR = 0.25     # horizontally the box runs through its outer voxels' centres (within h/2 of
 #                         the surface seen, either way, where covering them overstated it by up to h);
 #                         a one-voxel object keeps half extents of h/4
@@ -84,7 +90,8 @@ def _slab_rectangles(occ2: np.ndarray, ij0: np.ndarray, h: float) -> list:
         if counts[c] >= MIN_FILL * (i1 - i0) * (j1 - j0) or counts[c] <= 6:
             n0, e0 = (i0 + int(ij0[0])) * h, (j0 + int(ij0[1])) * h
             n1, e1 = (i1 + int(ij0[0])) * h, (j1 + int(ij0[1])) * h
-            out.append(((0.5 * (n0 + n1), 0.5 * (e0 + e1)), (1.0, 0.0), (0.5 * (n1 - n0), 0.5 * (e1 - e0)), None, (c, sl)))
+            cells = np.argwhere(lab[sl] == c) + np.array([i0, j0]) + ij0
+            out.append(((0.5 * (n0 + n1), 0.5 * (e0 + e1)), (1.0, 0.0), (0.5 * (n1 - n0), 0.5 * (e1 - e0)), cells, (c, sl)))
         else:
             cells = np.argwhere(lab[sl] == c) + np.array([i0, j0]) + ij0
             out += [r[:3] + (None, (c, sl)) for r in _rectangles(cells, h)]
@@ -129,17 +136,18 @@ def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: 
                     st[4] = False                      # one rectangle per stack per slab
                     st[1], st[2] = min(st[1], kt), max(st[2], kb)
                     st[0] = _union(st[0], rect)
+                    st[3] = None if st[3] is None or rect[3] is None else st[3] + [rect[3]]
                     cur.append(st)
                 else:
-                    st = [rect, kt, kb, None, False]
+                    st = [rect, kt, kb, None if rect[3] is None else [rect[3]], False]
                     stacks.append(st)
                     cur.append(st)
         for st in cur:
             st[4] = True
         open_prev = cur
     n = len(stacks)
-    center, axes, half = np.zeros((n, 3)), np.zeros((n, 3, 3)), np.zeros((n, 3))
-    for i, (rect, k_top, k_bot, _, _) in enumerate(stacks):
+    center, axes, half, rad = np.zeros((n, 3)), np.zeros((n, 3, 3)), np.zeros((n, 3)), np.zeros(n)
+    for i, (rect, k_top, k_bot, cells, _) in enumerate(stacks):
         z_top, z_bot = k_top * h, (k_bot + 1) * h
         if extrude and top_z_ned is not None:
             z_top = min(z_top, float(top_z_ned))
@@ -150,8 +158,52 @@ def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: 
         center[i] = [rect[0][0], rect[0][1], 0.5 * (z_top + z_bot)]
         half[i] = [max(SHRINK_FLOOR * h, rect[2][0] - 0.5 * h), max(SHRINK_FLOOR * h, rect[2][1] - 0.5 * h),
                    0.5 * (z_bot - z_top)]
-    return geo.PrimArrays(np.full(n, geo.BOX, np.int64), center, axes, half, np.zeros(n),
+        if cells is not None:             # axis-aligned: round off what its cells leave empty
+            center[i, :2], half[i, :2], rad[i] = _rounded(cells, h, center[i, :2], half[i, :2])
+    return geo.PrimArrays(np.full(n, geo.BOX, np.int64), center, axes, half, rad,
                           ("a sensed object",) * n)
+
+
+def _rounded(cells: list, h: float, box_centre: np.ndarray, box_half: np.ndarray):
+    """(centre (2,), half (2,), radius) of a stack's footprint: its box (radius 0), or the upright
+    capsule (half 0 across) when the footprint is round (a trunk, a pole, seen whole or as an arc).
+
+    A box round a trunk stands out at its corners by up to (sqrt 2 - 1) of its half-width: in a
+    forest's gaps that is the difference between a way through and a stall. Round: a circle fits
+    the centres of the footprint's outline cells (algebraic least squares) within ROUND_RMS of a
+    voxel, and they lie not much nearer the box's faces than that (ROUND_BOX_RATIO: a block stays
+    a box); its radius is at most ROUND_R_MAX; and the disc covering every outline centre is no
+    wider than the box's circumscribed circle. The capsule's radius is the fit's plus ROUND_PAD of
+    a voxel (a surface's voxel centres lie either side of it), at most that covering radius.
+    Measured on voxelized trunks against their true outline (docs/SENSING.md): the true surface
+    lies no further outside than it does outside the box, and the shape stands out beyond it
+    less (p90 0.16 m, was 0.22)."""
+    box = (box_centre, box_half, 0.0)
+    xy = np.unique(np.concatenate(cells), axis=0)
+    if len(xy) < ROUND_MIN_CELLS:
+        return box
+    lo = xy.min(axis=0) - 1
+    grid = np.zeros(tuple(xy.max(axis=0) - lo + 2), bool)
+    grid[xy[:, 0] - lo[0], xy[:, 1] - lo[1]] = True
+    rim = grid & ~ndimage.binary_erosion(grid, FOUR)          # the outline: a 4-neighbour is empty
+    pts = (np.argwhere(rim) + lo + 0.5) * h
+    c0 = pts.mean(axis=0)
+    q = pts - c0
+    sol, *_ = np.linalg.lstsq(np.column_stack([2.0 * q, np.ones(len(q))]), (q * q).sum(axis=1), rcond=None)
+    r_fit2 = sol[2] + sol[0] ** 2 + sol[1] ** 2
+    if not r_fit2 > 0.0:
+        return box
+    r_fit = math.sqrt(r_fit2)
+    d = np.hypot(q[:, 0] - sol[0], q[:, 1] - sol[1])
+    rms_disc = math.sqrt(float(np.mean((d - r_fit) ** 2)))
+    x = np.abs(pts - box_centre)
+    rms_box = math.sqrt(float(np.mean(np.min(np.abs(box_half - x), axis=1) ** 2)))
+    r_cover = float(d.max())
+    if (r_fit > ROUND_R_MAX or rms_disc > ROUND_RMS * h or rms_box < ROUND_BOX_RATIO * rms_disc
+            or r_cover > math.hypot(box_half[0], box_half[1])):
+        return box
+    radius = max(min(r_cover, r_fit + ROUND_PAD * h), SHRINK_FLOOR * h)
+    return c0 + sol[:2], np.zeros(2), radius
 
 
 def _union(a, b):

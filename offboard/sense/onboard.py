@@ -117,8 +117,9 @@ class OnboardMap:
     def write_history(self, path) -> None:
         """The record of every update (docs/SENSING.md "The record"): an .npz with t (U,) vehicle
         time, t_mission (U,) the log's t, p_ned (U, 3), voxels (V, 3) NED with voxel_update (V,),
-        boxes' centre (B, 3), axes (B, 3, 3), half (B, 3) with box_update (B,): what the law flew
-        on, update by update."""
+        boxes' centre (B, 3), axes (B, 3, 3), half (B, 3), rounding radius (B,) (an upright
+        capsule: half 0 across, docs/SENSING.md) with box_update (B,): what the law flew on,
+        update by update."""
         from ..atomic import write_binary_atomic
         H = self.history
         t = np.array([h[0] for h in H], float)
@@ -129,10 +130,11 @@ class OnboardMap:
         bc = np.concatenate([b.center for b in B]) if B else np.zeros((0, 3))
         ba = np.concatenate([b.axes for b in B]) if B else np.zeros((0, 3, 3))
         bh = np.concatenate([b.half for b in B]) if B else np.zeros((0, 3))
+        br = np.concatenate([b.radius for b in B]) if B else np.zeros(0)
         bu = np.concatenate([np.full(len(b), i) for i, b in enumerate(B)]) if B else np.zeros(0, int)
         write_binary_atomic(path, lambda fh: np.savez_compressed(
             fh, t=t, t_mission=np.array([h[4] for h in H], float), p_ned=p, voxels=vox.astype(np.float32),
-            voxel_update=vu.astype(np.int32), box_center=bc, box_axes=ba, box_half=bh,
+            voxel_update=vu.astype(np.int32), box_center=bc, box_axes=ba, box_half=bh, box_radius=br,
             box_update=bu.astype(np.int32), voxel_m=np.float64(self.vox.h)))
 
     def summary(self) -> dict:

@@ -218,10 +218,10 @@ def sensed_payload(record_path, frame: str | None) -> dict | None:
         v = ned_to_map(np.asarray(v, float), fr) if len(v) else np.zeros((0, 3))
         sel = d["box_update"] == u
         xs, ys, zs = [], [], []
-        for c, A, h in zip(d["box_center"][sel], d["box_axes"][sel], d["box_half"][sel]):
-            corners = ned_to_map(c + (signs * h) @ A.T, fr)
-            for a, b in BOX_EDGES:
-                for q in (corners[a], corners[b]):
+        radius = d["box_radius"][sel] if "box_radius" in d else np.zeros(int(sel.sum()))
+        for c, A, h, r in zip(d["box_center"][sel], d["box_axes"][sel], d["box_half"][sel], radius):
+            for line in _box_wire(c, A, h, float(r), signs):
+                for q in ned_to_map(line, fr):
                     xs.append(round(float(q[0]), 2))
                     ys.append(round(float(q[1]), 2))
                     zs.append(round(float(q[2]), 2))
@@ -232,6 +232,21 @@ def sensed_payload(record_path, frame: str | None) -> dict | None:
         out["voxels"].append([_dec(v[:, 0], 2), _dec(v[:, 1], 2), _dec(v[:, 2], 2)])
         out["boxes"].append([xs, ys, zs])
     return out
+
+
+def _box_wire(c, A, h, r: float, signs) -> list:
+    """Polylines (NED) drawing a sensed box: its 12 edges; a rounded one (an upright capsule, half
+    0 across) as its rim circles at the ends of its segment and four uprights."""
+    if r <= 0.0:
+        corners = c + (signs * h) @ A.T
+        return [corners[[a, b]] for a, b in BOX_EDGES]
+    ang = np.linspace(0.0, 2.0 * np.pi, 17)
+    ring = np.column_stack([r * np.cos(ang), r * np.sin(ang), np.zeros_like(ang)])
+    top, bot = c - A[:, 2] * h[2], c + A[:, 2] * h[2]
+    lines = [top + ring @ A.T, bot + ring @ A.T]
+    for k in (0, 4, 8, 12):
+        lines.append(np.array([top, bot]) + ring[k] @ A.T)
+    return lines
 
 
 def build_payload(log: FlightLog, m, scene: Scene, max_samples: int = DEFAULT_MAX_SAMPLES) -> dict:

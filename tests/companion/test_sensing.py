@@ -94,16 +94,42 @@ def test_a_trunk_under_its_canopy_and_an_l_shaped_wall_are_four_boxes():
     K += [(20, j, k) for j in range(30, 50) for k in range(-15, 0)]
     b = objects.fit(np.array(K), h, ground_z_ned=0.0)
     assert len(b) == 4
-    pts = (np.array(K) + 0.5) * h                                 # every voxel centre inside a box
+    pts = (np.array(K) + 0.5) * h                                 # every voxel centre inside an object
     inside = np.zeros(len(pts), bool)
-    for c, A, hh in zip(b.center, b.axes, b.half):
+    for c, A, hh, r in zip(b.center, b.axes, b.half, b.radius):
         x = (pts - c) @ A
-        inside |= np.all(np.abs(x) <= hh + 1e-9, axis=1)
+        inside |= np.linalg.norm(np.maximum(np.abs(x) - hh, 0.0), axis=1) <= r + 1e-9
     assert inside.all()
+    assert (b.radius == 0).all()                                  # a 3 x 3 square of cells is a box
     trunk = b.half[np.argmin(np.prod(b.half, axis=1))]            # through its outer voxels' centres
     assert trunk == pytest.approx([0.2, 0.2, 2.5])
-    vol = float(np.prod(2 * b.half, axis=1).sum())                # and not much more than them
-    assert vol < 2.5 * len(K) * h ** 3
+    vol = float((np.prod(2 * b.half, axis=1) + np.pi * b.radius ** 2 * 2 * b.half[:, 2]).sum())
+    assert vol < 2.5 * len(K) * h ** 3                            # and not much more than them
+
+
+def test_a_trunk_seen_from_one_side_is_a_disc_round_what_was_seen():
+    """Half a trunk's outline (what a camera sees of it) fits a disc about the trunk's axis: a box
+    through those voxels would stand out at its corners and stop at the chord."""
+    h, r, c = 0.2, 0.366, np.array([1.03, 2.11])
+    ang = np.linspace(np.pi / 2, 3 * np.pi / 2, 60)
+    surf = c + r * np.column_stack([np.cos(ang), np.sin(ang)])
+    K = {(int(np.floor(x / h)), int(np.floor(y / h)), k) for x, y in surf for k in range(-25, 0)}
+    b = objects.fit(np.array(sorted(K)), h, ground_z_ned=0.0)
+    assert len(b) == 1 and b.radius[0] > 0
+    assert np.hypot(*(b.center[0, :2] - c)) < 0.5 * h             # about the trunk's axis
+    assert np.hypot(*(surf - b.center[0, :2]).T).max() <= b.radius[0]   # covers what was seen
+    assert b.radius[0] < r + 0.5 * h                              # and stands out less than a box
+
+
+def test_walls_and_blocks_stay_boxes():
+    h = 0.2
+    wall = [(i, 3, k) for i in range(0, 15) for k in range(-10, 0)]             # 3 m long, 1 voxel
+    blocks = [(i, j, k) for i in range(20, 30) for j in range(20, 30) for k in range(-10, 0)]  # 2 m square
+    blocks += [(i, j, k) for i in range(40, 45) for j in range(20, 25) for k in range(-10, 0)]  # 1 m square
+    blocks += [(i, 40, k) for i in range(40, 45) for k in range(-10, 0)]          # a block's face seen
+    blocks += [(44, j, k) for j in range(40, 45) for k in range(-10, 0)]          # with its side: an L
+    b = objects.fit(np.array(wall + blocks), h, ground_z_ned=0.0)
+    assert len(b) >= 4 and (b.radius == 0).all()
 
 
 def test_the_window_rolls_with_the_vehicle_and_keeps_what_is_in_both():

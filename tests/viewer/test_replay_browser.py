@@ -124,8 +124,11 @@ def test_sensed_map_replay_in_chromium(sensed, chromium_page):
     page.wait_for_function(f"() => ({count})()[0] > 20", timeout=10_000)
     vox_end, box_end = page.evaluate(count)
     last = int(rec["box_update"].max())
-    n_boxes = int((rec["box_update"] == last).sum())          # each box: 12 edges of 2 points and a gap
-    assert n_boxes > 0 and box_end == 36 * n_boxes, (box_end, n_boxes)
+    sel = rec["box_update"] == last
+    n_round = int((rec["box_radius"][sel] > 0).sum())          # an upright capsule: 2 rims of 17
+    n_boxes = int(sel.sum()) - n_round                         # points and 4 uprights, each with a gap;
+    assert n_boxes + n_round > 0                               # a box: 12 edges of 2 points and a gap
+    assert box_end == 36 * n_boxes + 48 * n_round, (box_end, n_boxes, n_round)
     page.keyboard.press("Home")
     page.wait_for_function(f"(n) => ({count})()[0] < n", arg=vox_end, timeout=10_000)
     assert page.errors == []
