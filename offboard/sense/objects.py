@@ -32,7 +32,6 @@ MIN_FILL = 0.45         # a component filling less of its rectangle is split alo
 MAX_SPLIT_DEPTH = 3
 GROUND_JOIN_M = 1.0     # a box whose lowest voxel is this close to the ground reaches it
 EIGHT = np.ones((3, 3), bool)
-FOUR = ndimage.generate_binary_structure(2, 1)
 ROUND_MIN_CELLS = 5     # a footprint of fewer cells stays a box (too few to tell a circle)
 ROUND_R_MAX = 1.0       # m: round objects wider than this stay boxes
 ROUND_RMS = 0.5         # voxels: the outline centres' rms distance from the fitted circle, at most
@@ -179,17 +178,24 @@ def _rounded(cells: list, h: float, box_centre: np.ndarray, box_half: np.ndarray
     lies no further outside than it does outside the box, and the shape stands out beyond it
     less (p90 0.16 m, was 0.22)."""
     box = (box_centre, box_half, 0.0)
-    xy = np.unique(np.concatenate(cells), axis=0)
-    if len(xy) < ROUND_MIN_CELLS:
+    xy = np.concatenate(cells) if len(cells) > 1 else cells[0]
+    if len(xy) < ROUND_MIN_CELLS or 2.0 * min(box_half[0], box_half[1]) > 2.0 * ROUND_R_MAX + h:
         return box
     lo = xy.min(axis=0) - 1
-    grid = np.zeros(tuple(xy.max(axis=0) - lo + 2), bool)
-    grid[xy[:, 0] - lo[0], xy[:, 1] - lo[1]] = True
-    rim = grid & ~ndimage.binary_erosion(grid, FOUR)          # the outline: a 4-neighbour is empty
+    g = np.zeros(tuple(xy.max(axis=0) - lo + 2), bool)
+    g[xy[:, 0] - lo[0], xy[:, 1] - lo[1]] = True
+    rim = g.copy()                                             # the outline: a 4-neighbour is empty
+    rim[1:-1, 1:-1] &= ~(g[:-2, 1:-1] & g[2:, 1:-1] & g[1:-1, :-2] & g[1:-1, 2:])
     pts = (np.argwhere(rim) + lo + 0.5) * h
+    if len(pts) < ROUND_MIN_CELLS:
+        return box
     c0 = pts.mean(axis=0)
     q = pts - c0
-    sol, *_ = np.linalg.lstsq(np.column_stack([2.0 * q, np.ones(len(q))]), (q * q).sum(axis=1), rcond=None)
+    M = np.column_stack([2.0 * q, np.ones(len(q))])
+    try:                                                       # the normal equations (3 x 3)
+        sol = np.linalg.solve(M.T @ M, M.T @ (q * q).sum(axis=1))
+    except np.linalg.LinAlgError:                              # collinear: a wall, not a disc
+        return box
     r_fit2 = sol[2] + sol[0] ** 2 + sol[1] ** 2
     if not r_fit2 > 0.0:
         return box
