@@ -124,9 +124,11 @@ def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: 
             nz = sub.shape[2]
             k_first = np.where(occ2, np.argmax(sub, axis=2), nz)
             k_last = np.where(occ2, nz - 1 - np.argmax(sub[:, :, ::-1], axis=2), -1)
-            labels = np.arange(1, int(lab.max()) + 1)
-            tops = ndimage.minimum(k_first, lab, labels)
-            bots = ndimage.maximum(k_last, lab, labels)
+            nl = int(lab.max())
+            on = lab > 0                                   # over the occupied cells only
+            tops, bots = np.full(nl, nz, np.int64), np.full(nl, -1, np.int64)
+            np.minimum.at(tops, lab[on] - 1, k_first[on])
+            np.maximum.at(bots, lab[on] - 1, k_last[on])
             for rect in rects:
                 c = rect[4][0]
                 kt, kb = int(k0[2] + s0 + tops[c - 1]), int(k0[2] + s0 + bots[c - 1])
