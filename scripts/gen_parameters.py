@@ -12,10 +12,13 @@ import argparse
 import sys
 from pathlib import Path
 
+from offboard.batch.spec import RUNNER_OPTIONS
 from offboard.config.gains import GAINS
 from offboard.config.maps import BOUNDS, GROUND, MAP, OBSTACLES
 from offboard.config.scenarios import RUN, SCENARIO, TOLERANCE
 from offboard.config.vehicles import VEHICLE
+from offboard.mission.options import DAEMON, DAEMON_ONLY, FLIGHT, FLY, FLY_ONLY, MISSION_DROPS
+from offboard.tables import Table
 from sim.profile import PID, RATE_PID, SIM_QUAD, SIM_SATELLITE
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "PARAMETERS.md"
@@ -31,6 +34,11 @@ format 1 excepted: it tolerates extra keys); every error names the file and the 
 (`obstacles[3].radius`, `sim.rate_pid.roll.p`). Ranges are inclusive unless written `> x`; a
 vector's range applies to each element. Formats, frames and what the values mean:
 [CONTRACTS.md](CONTRACTS.md), [OBSTACLES.md](OBSTACLES.md).
+
+The commands' options (`offboard fly`, `mission`, `daemon`) and the batch spec's `runner_options`
+are declared the same way, once, in `offboard/mission/options.py` and `offboard/batch/spec.py`:
+the command-line flags, their help, defaults and range checks, the options records the commands
+run on and the batch's mavlink runner's `fly` command line all come from there.
 """
 
 SECTIONS = [
@@ -46,6 +54,16 @@ SECTIONS = [
     ("Map file (`configs/maps/*.yaml`, formats 1 and 2, `offboard.config.load_map`)", [
         ("top level", MAP), ("`ground:` (format 2)", GROUND), ("`bounds:` (format 2)", BOUNDS)]
         + [(f"`obstacles[i]` with `type: {k}`", t) for k, t in OBSTACLES.items()]),
+    ("Command options (`offboard fly`, `mission`, `daemon`; `offboard.mission.options`)", [
+        ("the flight's (`fly`, `mission` and `daemon`)",
+         Table("flight", "The options every flying command takes; the daemon's `--config FILE` takes them as keys.",
+               FLIGHT)),
+        (f"`fly`'s own (`mission` takes them too, except {', '.join('`--' + n + '`' for n in MISSION_DROPS)}; "
+         "its `--connect` is required)",
+         Table("fly", FLY.doc, FLY_ONLY)),
+        ("`daemon`'s own", Table("daemon", DAEMON.doc, DAEMON_ONLY))]),
+    ("Batch spec `runner_options` (docs/BATCH.md, `offboard.batch.spec`)", [
+        (f"`runner: {k}`", t) for k, t in RUNNER_OPTIONS.items()]),
 ]
 
 
@@ -54,9 +72,12 @@ def _cell(text: str) -> str:
 
 
 def table_md(t) -> list[str]:
-    out = [t.doc, "", "| key | type | unit | min | max | default | meaning |", "|---|---|---|---|---|---|---|"]
+    flags = all(hasattr(p, "flag") for p in t.params)       # a command's options: named by their flags
+    out = [t.doc, "", f"| {'flag' if flags else 'key'} | type | unit | min | max | default | meaning |",
+           "|---|---|---|---|---|---|---|"]
     for p in t.params:
-        cells = [f"`{p.name}`", p.type_text(), p.unit, p.min_text(), p.max_text(), p.default_text(), p.doc]
+        cells = [f"`{p.flag if flags else p.name}`", p.type_text(), p.unit, p.min_text(), p.max_text(),
+                 p.default_text(), p.doc]
         out.append("| " + " | ".join(_cell(c) for c in cells) + " |")
     return out
 

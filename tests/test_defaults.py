@@ -26,8 +26,9 @@ def test_the_cli_takes_its_defaults_from_one_place():
 def test_the_runner_the_batch_and_the_simulator_agree():
     cfg = MissionConfig(goal_ned=np.zeros(3))
     assert (cfg.rate_hz, cfg.t_max_s, cfg.lockstep_spin_s) == (defaults.RATE_HZ, defaults.T_MAX_S, DEFAULT_SPIN_S)
-    mav = spec.OPTIONS["mavlink"]
-    assert mav["t_max_s"][0] == defaults.T_MAX_S and mav["rate_hz"] == (defaults.RATE_HZ, *defaults.RATE_RANGE_HZ)
+    mav = spec.RUNNER_OPTIONS["mavlink"]
+    assert mav["t_max_s"].default == defaults.T_MAX_S
+    assert (mav["rate_hz"].default, mav["rate_hz"].min, mav["rate_hz"].max) == (defaults.RATE_HZ, *defaults.RATE_RANGE_HZ)
     assert sim_parser().parse_args([]).lockstep_spin_us == DEFAULT_SPIN_S * 1e6 == defaults.LOCKSTEP_SPIN_US
 
 

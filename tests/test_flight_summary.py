@@ -8,6 +8,7 @@ from types import SimpleNamespace
 import pytest
 
 from offboard.mission.fly import _summary, _with_simulator
+from offboard.mission.options import FlyOptions
 from offboard.mission.runner import Report
 from offboard.outcome import EXIT_CODES, Outcome
 from offboard.summary import FIELDS, SUMMARY_VERSION, FlightSummary, no_route, preflight_refused, start_failed
@@ -40,8 +41,8 @@ def _flown_fields(crash=None) -> dict:
                           vehicle_path="configs/vehicles/quad.yaml", gains_path="configs/gains/rate.yaml",
                           scene="forest", obstacle_map=SimpleNamespace(frame="ENU"),
                           vehicle=SimpleNamespace(hover_thrust=0.5, radius_m=0.25, position_error_m=0.1))
-    a = SimpleNamespace(rate=50.0, backend="pymavlink", hover_thrust=None, clearance_margin=None,
-                        connect="udpin://127.0.0.1:0")
+    a = FlyOptions(rate=50.0, backend="pymavlink", hover_thrust=None, clearance_margin=None,
+                   connect="udpin://127.0.0.1:0")
     link = SimpleNamespace(events=[], robustness_stats=lambda: {"scheme": "udpin", "crc_errors": 0})
     return _summary(r, inp, a, True, 2.0, link)
 

@@ -31,6 +31,7 @@ from ..config import load_map, load_vehicle
 from ..config.gains import parse_gains
 from ..config.maps import parse_map
 from ..mission.certificate import Certificate
+from ..mission.options import FLY, FlyOptions, fly_argv
 from ..outcome import Outcome
 from ..scenes import GENERATORS
 from ..summary import FlightSummary
@@ -81,15 +82,15 @@ def parameter_columns(f: dict) -> dict:
     return row
 
 
-def sensor_flags(se: dict | None, port: int) -> tuple[list, list]:
-    """(simulator flags, fly flags) for a flight's sensing (none for `map`)."""
+def sensor_flags(se: dict | None, port: int) -> tuple[list, dict]:
+    """(simulator flags, fly's options) for a flight's sensing (none for `map`)."""
     if not se or se["sense"] == "map":
-        return [], []
+        return [], {}
     sim = ["--sense", se["sense"], "--sensor-port", str(port), "--sensor-seed", str(int(se["seed"]))]
     for k, (flag, _, _) in SENSING_AXES.items():
         if se[k] is not None:
             sim += [flag, f"{se[k]:.12g}"]
-    return sim, ["--sense", se["sense"], "--sensor-listen", str(port)]
+    return sim, {"sense": se["sense"], "sensor_listen": port}
 
 
 def scene_map(scene: dict, path_for_generated: str | None = None):
@@ -225,23 +226,22 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
                          lockstep=True, airborne=bool(o["airborne"]), truth_log=str(truth),
                          extra_args=sim_flags(f) + sim_sense)
         # sensing only: no map (the sensors are the simulator's; fly is told the coordinates' frame)
-        known = ["--frame", m.frame] if fly_sense and not se["prior_map"] else ["--map", map_path]
+        known = {"frame": m.frame} if fly_sense and not se["prior_map"] else {"map": map_path}
         try:
             sim.start(timeout_s=60.0)
         except SimError as exc:
             return {"outcome": Outcome.SIM_FAILED.value, "reason": str(exc), "reached": False, "collisions": None}
         summary_path, log_path = tmp / "summary.json", tmp / "log.csv"
-        cmd = [sys.executable, "-m", "offboard", "fly", "--connect", f"udpin://127.0.0.1:{port}", "--lockstep",
-               *known, *fly_sense, "--vehicle", f["vehicle_file"], "--gains", str(gains_path),
-               "--start", *(f"{x:g}" for x in start), "--goal", *(f"{x:g}" for x in goal),
-               "--t-max", f"{o['t_max_s']:g}", "--rate", f"{o['rate_hz']:g}", "--pos-tol", f"{o['pos_tol_m']:g}",
-               "--vel-tol", f"{o['vel_tol_mps']:g}", "--summary", str(summary_path), "--log", str(log_path),
-               "--quiet", "--connect-timeout", "30"]
-        if f.get("method"):
-            mt = f["method"]
-            cmd += ["--method", mt["name"], *(x for k, v in sorted(mt["baseline_gains"].items())
-                                              for x in ("--baseline-gain", f"{k}={v!r}"))]
-            cmd += [] if mt["route"] else ["--no-route"]
+        mt = f.get("method") or {}
+        fly = FlyOptions(   # fly's options, from its declaration (offboard/mission/options.py); the rest its defaults
+            connect=f"udpin://127.0.0.1:{port}", lockstep=True, vehicle=f["vehicle_file"], gains=str(gains_path),
+            start=tuple(float(x) for x in start), goal=tuple(float(x) for x in goal), t_max=o["t_max_s"],
+            rate=o["rate_hz"], pos_tol=o["pos_tol_m"], vel_tol=o["vel_tol_mps"], summary=str(summary_path),
+            log=str(log_path), quiet=True, connect_timeout=30.0,
+            method=mt.get("name", FLY["method"].default),
+            baseline_gain=tuple(f"{k}={v!r}" for k, v in sorted(mt.get("baseline_gains", {}).items())),
+            no_route=bool(mt) and not mt["route"], **known, **fly_sense)
+        cmd = [sys.executable, "-m", "offboard", *fly_argv(fly)]
         try:
             proc = subprocess.run(cmd, capture_output=True, text=True, timeout=o["wall_timeout_s"])
             err = proc.stderr.strip().splitlines()[-1:] if proc.stderr else []

@@ -18,10 +18,12 @@ from pathlib import Path
 
 from .. import defaults, worlds
 from ..config import ConfigError
-from ..config.fields import read_yaml, resolve
+from ..config.fields import Fields, read_yaml, resolve
 from ..config.gains import Gains
+from ..mission.options import FLY
 from ..paths import is_path, resolve_config
 from ..scenes import DEBRIS_GOAL, DEBRIS_START, FOREST_GOAL, FOREST_START, GENERATORS
+from ..tables import Param, Table
 
 RUNNERS = ("inprocess", "mavlink")
 TOP_KEYS = {"version", "name", "runner", "scenes", "vehicles", "gains", "disturbances", "runner_options",
@@ -33,13 +35,36 @@ GENERATOR_ENDS = {"forest": (FOREST_START, FOREST_GOAL), "debris": (DEBRIS_START
                   "columns_circles": (worlds.CC_START, worlds.CC_GOAL)}
 DEFAULT_VEHICLE = {"inprocess": "paper_quadrotor", "mavlink": "px4_sih_quadx"}
 DEFAULT_GAINS = {"inprocess": defaults.TORQUE_GAINS, "mavlink": defaults.RATE_GAINS}   # runner -> vehicle -> gains
-OPTIONS = {  # runner -> option: (default, min, max)
-    "inprocess": {"dt_s": (0.0005, 1e-5, 0.1), "t_max_s": (60.0, 0.1, 1e5), "pos_tol_m": (0.1, 1e-4, 100.0),
-                  "vel_tol_mps": (0.05, 1e-4, 100.0), "drag_nspm": (None, 0.0, 100.0),
-                  "wind_compensation": ("steady", None, None)},
-    "mavlink": {"t_max_s": (defaults.T_MAX_S, 1.0, 1e5), "rate_hz": (defaults.RATE_HZ, *defaults.RATE_RANGE_HZ), "pos_tol_m": (0.2, 1e-3, 100.0),
-                "vel_tol_mps": (0.2, 1e-3, 100.0), "airborne": (True, None, None),
-                "wall_timeout_s": (600.0, 10.0, 1e5)},
+
+
+def _fly(name: str, fly_name: str, default, doc: str | None = None) -> Param:
+    """A mavlink-runner option that is a `fly` option: its type, unit and range from fly's
+    declaration (offboard/mission/options.py), the batch's own default."""
+    o = FLY[fly_name]
+    return Param(name, o.type, o.unit, doc or f"`offboard fly --{fly_name.replace('_', '-')}`: {o.doc}", default,
+                 min=o.min, max=o.max, gt=o.gt)
+
+
+# runner_options, one table per runner (docs/PARAMETERS.md, "Batch spec")
+RUNNER_OPTIONS = {
+    "inprocess": Table("runner_options (inprocess)", "`runner: inprocess`: the paper's torque-level plant, in process", (
+        Param("dt_s", "float", "s", "integration step", 0.0005, min=1e-5, max=0.1),
+        Param("t_max_s", "float", "s", "flight time limit", 60.0, min=0.1, max=1e5),
+        Param("pos_tol_m", "float", "m", "goal reached within this distance", 0.1, min=1e-4, max=100.0),
+        Param("vel_tol_mps", "float", "m/s", "... below this speed", 0.05, min=1e-4, max=100.0),
+        Param("drag_nspm", "float", "N s/m", "linear drag of the plant (absent: the vehicle's)", None,
+              min=0.0, max=100.0),
+        Param("wind_compensation", "str", "", "the law knows the mean wind (steady) or not (none)", "steady",
+              choices=("steady", "none")))),
+    "mavlink": Table("runner_options (mavlink)", "`runner: mavlink`: `offboard fly` against the bundled "
+                     "simulator, lockstep (its options from fly's declaration)", (
+        _fly("t_max_s", "t_max", FLY["t_max"].fallback),
+        _fly("rate_hz", "rate", FLY["rate"].default),
+        _fly("pos_tol_m", "pos_tol", 0.2),
+        _fly("vel_tol_mps", "vel_tol", 0.2),
+        Param("airborne", "bool", "", "the simulator starts hovering at the start", True),
+        Param("wall_timeout_s", "float", "s", "a flight taking longer in wall time is stopped (wall_timeout)",
+              600.0, min=10.0, max=1e5))),
 }
 WIND_KEYS = {"speed_mps", "from_deg", "vertical_mps", "turbulence", "turbulence_intensity", "seed", "altitude_m"}
 FAULT_KEYS = {"in", "out", "seed", "links"}
@@ -313,23 +338,7 @@ def _estimator_cases(d, path):
 
 def _options(doc, path, runner):
     o = doc.get("runner_options", {}) or {}
-    spec = OPTIONS[runner]
-    _check_keys(o, set(spec), path, "runner_options")
-    out = {}
-    for k, (dflt, lo, hi) in spec.items():
-        v = o.get(k, dflt)
-        if k == "wind_compensation":
-            if v not in ("steady", "none"):
-                _err(path, f"runner_options.{k}", f"{v!r}: expected steady or none")
-        elif k == "airborne":
-            if not isinstance(v, bool):
-                _err(path, f"runner_options.{k}", f"{v!r}: expected true or false")
-        elif v is not None:
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (lo <= v <= hi):
-                _err(path, f"runner_options.{k}", f"{v!r}: expected a number within {lo:g}..{hi:g}")
-            v = float(v)
-        out[k] = v
-    return out
+    return RUNNER_OPTIONS[runner].read(Fields(o, path, "runner_options"))
 
 
 def _methods(doc, path, runner, dist):

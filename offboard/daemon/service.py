@@ -22,6 +22,7 @@ from ..config import ConfigError, check_point_free, load_map
 from ..link import LinkError, open_link
 from ..mission.controller import Controller
 from ..mission.inputs import criteria, margin_for_points, resolve_inputs, safety_margin
+from ..mission.options import DaemonOptions, flight_options
 from ..mission.progress import ProgressMonitor
 from ..mission.runner import LANDED_ON_GROUND, Mission, MissionConfig
 from ..summary import FlightSummary
@@ -33,16 +34,17 @@ STARTUP_S = 4.0          # requests held at start until the vehicle's state is i
 
 
 class Daemon:
-    def __init__(self, a, log):
+    def __init__(self, a: DaemonOptions, log):
         self.a, self.log = a, log
+        self.fly = flight_options(a)      # what each flight is given, as `fly`'s options (inputs.py reads them)
         if a.map is None:
             raise ConfigError("command line", "--map", "the daemon needs --map FILE")
-        self.inp = resolve_inputs(a, need_goal=False)
+        self.inp = resolve_inputs(self.fly, need_goal=False)
         from mavlink_px4.signing import SigningError
 
         from ..mission.inputs import signing_options
         try:
-            self.link_kw = signing_options(a).link_kwargs()
+            self.link_kw = signing_options(self.fly).link_kwargs()
         except SigningError as exc:
             raise ConfigError("command line", "--signing-key", str(exc)) from None
         self.link = None
@@ -55,7 +57,7 @@ class Daemon:
         self.t_start = time.monotonic()
         self.started = False        # the link came up with a state, or STARTUP_S passed
         self.logdir = None
-        if getattr(a, "log_dir", None):
+        if a.log_dir:
             from .logdir import LogDir
             self.logdir = LogDir(a.log_dir, a.log_dir_max_mb)
         self.recorder = None
@@ -139,7 +141,7 @@ class Daemon:
             if not np.all(np.isfinite(g)):
                 return {"ok": False, "error": f"{name} must be finite"}
             try:
-                check_point_free(m, g, m.path, name, margin=margin_for_points(self.a, self.inp.vehicle))
+                check_point_free(m, g, m.path, name, margin=margin_for_points(self.fly, self.inp.vehicle))
             except ConfigError as exc:
                 return {"ok": False, "error": str(exc)}
             goals.append(m.from_map_frame(g))
@@ -149,7 +151,7 @@ class Daemon:
             return {"ok": False, "error": "preflight refused: " + "; ".join(
                 f"{f.param} = {f.value}: {f.text}" for f in self.preflight.refusals)}
         legs, routes = [], []
-        if getattr(self.a, "no_route", False):
+        if self.a.no_route:
             legs = [(g, None) for g in goals]
         else:
             frm = self._route_origin()
@@ -189,13 +191,13 @@ class Daemon:
         from ..mission.routing import plan_for
         if self.ctl is None:
             self._make_controller()
-        route, _ = plan_for(self.inp.obstacle_map, safety_margin(self.a, self.inp.vehicle), frm, goal)
+        route, _ = plan_for(self.inp.obstacle_map, safety_margin(self.fly, self.inp.vehicle), frm, goal)
         return follower_for(route, self.ctl, self.inp.gains)
 
     def _make_controller(self) -> None:
         a, inp = self.a, self.inp
         self.ctl = Controller(inp.vehicle, inp.gains, inp.obstacle_map, hover_thrust=a.hover_thrust,
-                              margin_m=safety_margin(a, inp.vehicle))
+                              margin_m=safety_margin(self.fly, inp.vehicle))
 
     def start_mission(self, legs) -> None:
         a, inp = self.a, self.inp
@@ -206,7 +208,7 @@ class Daemon:
         cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=a.lockstep,
                             hold_at_goal=True, lockstep_tolerance_ms=a.lockstep_tolerance_ms,
                             lockstep_resend_s=a.lockstep_resend_ms / 1000.0,
-                            lockstep_spin_s=a.lockstep_spin_us * 1e-6, **criteria(a))
+                            lockstep_spin_s=a.lockstep_spin_us * 1e-6, **criteria(self.fly))
         self.recorder = None
         if self.logdir is not None:
             from ..mission.recorder import Recorder
@@ -221,7 +223,7 @@ class Daemon:
             def replan(p_ned, avoid):
                 from ..mission.inputs import follower_for
                 from ..mission.routing import plan_for
-                r, _ = plan_for(inp.obstacle_map, safety_margin(a, inp.vehicle), p_ned, self.mission.goal_ned,
+                r, _ = plan_for(inp.obstacle_map, safety_margin(self.fly, inp.vehicle), p_ned, self.mission.goal_ned,
                                 avoid=avoid)
                 return follower_for(r, self.ctl, inp.gains)
             self.mission.replan = replan
@@ -230,7 +232,7 @@ class Daemon:
     def reload_map(self) -> dict:
         self.reload_requested = False
         try:
-            m = load_map(self.inp.map_path, getattr(self.a, "voxel", None)).with_ground_default(
+            m = load_map(self.inp.map_path, self.a.voxel).with_ground_default(
                 self.inp.vehicle.gravity_mps2)
         except ConfigError as exc:
             self.log("map_reload_failed", error=str(exc))
@@ -356,12 +358,12 @@ def _start_view(d: Daemon, port: int | None):
     return view
 
 
-def run_daemon(a, log) -> int:
+def run_daemon(a: DaemonOptions, log) -> int:
     server = view = None
     try:
         d = Daemon(a, log)
         server = ControlServer(a.control or default_address()).start()
-        view = _start_view(d, getattr(a, "view", None))
+        view = _start_view(d, a.view)
     except (ConfigError, ControlError, OSError) as exc:
         if server is not None:
             server.close()

@@ -29,6 +29,7 @@ from .inputs import (
 )
 from .methods import controller_stats, make_controller
 from .onconnect import PreflightRefused, check_uplink, preflight_on_connect, serial_streams, settle_serial_streams
+from .options import FlyOptions
 from .progress import ProgressMonitor
 from .recorder import Recorder
 from .runner import Mission, MissionConfig
@@ -66,9 +67,11 @@ def _status_line(mission, t0_wall: float, n0: list) -> None:
     sys.stderr.flush()
 
 
-def run_fly(a, log) -> int:
+def run_fly(a: FlyOptions, log, labels: list | None = None) -> int:
+    """Fly `a` (offboard/mission/options.py); `labels`: what the --via points are called (PX4's
+    mission items for `offboard mission`). Returns the exit code (offboard/outcome.py)."""
     try:
-        inp = resolve_inputs(a)
+        inp = resolve_inputs(a, labels=labels)
     except ConfigError as exc:
         print(f"offboard fly: error: {exc}", file=sys.stderr)
         return exit_code(Outcome.CONFIG_ERROR)
@@ -86,10 +89,10 @@ def run_fly(a, log) -> int:
         print(f"offboard fly: safety margin {margin:.2f} m ({how})", file=sys.stderr)
     _note_reduced_margins(inp, margin, (start_ned, goal_ned))
     via_ned = [inp.obstacle_map.from_map_frame(np.array(w, float)) for w in inp.via]
-    labels = list(getattr(a, "waypoint_labels", None) or [f"--via {k}" for k in range(len(via_ned))]) + ["the goal"]
+    labels = list(labels or [f"--via {k}" for k in range(len(via_ned))]) + ["the goal"]
     points = [*via_ned, goal_ned]            # flown in turn; each leg routed
     legs_routes, plan_s = [], 0.0
-    if not getattr(a, "no_route", False) and start_ned is not None:
+    if not a.no_route and start_ned is not None:
         from .routing import NoRouteError, plan_for
         hint = ("--clearance-margin M changes it" + (
             f", or --estimator off (the margin is then the radius, {inp.vehicle.radius_m:g} m)"
@@ -127,15 +130,14 @@ def run_fly(a, log) -> int:
         from ..baselines import BaselineGains
         from .methods import CONTROLLERS
         BaselineGains().with_overrides(baseline_overrides(a))
-        if getattr(a, "method", "gyro") not in CONTROLLERS:
+        if a.method not in CONTROLLERS:
             raise ValueError(f"--method {a.method}: not implemented yet (docs/BASELINES.md)")
     except ValueError as exc:
         print(f"offboard fly: error: {exc}", file=sys.stderr)
         return exit_code(Outcome.CONFIG_ERROR)
-    od_hz = getattr(a, "obstacle_distance", None)
-    if od_hz is not None and (a.backend == "mavsdk" or not 0.0 < od_hz <= 50.0):
-        why = ("needs --backend pymavlink (MAVSDK has no OBSTACLE_DISTANCE sender)" if a.backend == "mavsdk"
-               else f"{od_hz:g} Hz is outside (0, 50]")
+    od_hz = a.obstacle_distance           # its range: checked where it is parsed (options.py)
+    if od_hz is not None and a.backend == "mavsdk":
+        why = "needs --backend pymavlink (MAVSDK has no OBSTACLE_DISTANCE sender)"
         print(f"offboard fly: error: --obstacle-distance: {why}", file=sys.stderr)
         return exit_code(Outcome.CONFIG_ERROR)
     shown = None
@@ -154,7 +156,7 @@ def run_fly(a, log) -> int:
     t0 = time.monotonic()
     try:
         sense_args: list = []
-        if getattr(a, "sense", None):
+        if a.sense:
             from ..sense.onboard import OnboardMap
             from ..sense.stream import SensorStream
             stream = SensorStream(port=a.sensor_listen)
@@ -162,7 +164,7 @@ def run_fly(a, log) -> int:
             # built (and its kernels compiled) before the link opens: nothing slow between the
             # first telemetry and the first tick
             onboard = OnboardMap(stream, inp.obstacle_map, extrude=a.sense == "range",
-                                 host_clock=getattr(a, "sensor_clock", "vehicle") == "host")
+                                 host_clock=a.sensor_clock == "host")
             if route is not None:
                 from .routing import warm_up_sensed
                 warm_up_sensed()
@@ -172,11 +174,11 @@ def run_fly(a, log) -> int:
             url = f"udpin://127.0.0.1:{port}"
             sim = SimProcess(api_port=port, map_path=inp.world_path or inp.map_path, vehicle=inp.vehicle_path,
                              start_map=inp.start_map, lockstep=lockstep, airborne=a.airborne,
-                             truth_log=a.sim_truth_log, params=a.sim_param or [],
-                             extra_args=signing.sim_args() + (["--voxel", str(a.voxel)] if getattr(a, "voxel", None) else [])
-                             + (["--estimator", a.estimator] if getattr(a, "estimator", None) else [])
+                             truth_log=a.sim_truth_log, params=list(a.sim_param),
+                             extra_args=signing.sim_args() + (["--voxel", str(a.voxel)] if a.voxel else [])
+                             + (["--estimator", a.estimator] if a.estimator else [])
                              + ["--lockstep-spin-us", f"{a.lockstep_spin_us:g}"] + sense_args
-                             + list(getattr(a, "sim_arg", None) or []))
+                             + list(a.sim_arg))
             link = open_link(url, a.backend, **link_kw)
             sim.start()
         else:
@@ -188,7 +190,7 @@ def run_fly(a, log) -> int:
         serial_streams(link, lockstep)
         link.request_streams()
         settled = settle_serial_streams(link, "offboard fly", log, quiet=a.quiet)
-        ctl = make_controller(getattr(a, "method", "gyro"), inp.vehicle, inp.gains, inp.obstacle_map,
+        ctl = make_controller(a.method, inp.vehicle, inp.gains, inp.obstacle_map,
                               baseline_gains=baseline_overrides(a), hover_thrust=a.hover_thrust,
                               margin_m=safety_margin(a, inp.vehicle))
         cfg = MissionConfig(goal_ned=goal_ned, start_ned=start_ned, rate_hz=a.rate, lockstep=lockstep,
@@ -323,8 +325,8 @@ def _certificate(inp, margin_m: float, estimated: bool):
                        obstacles=ObstacleSet.from_map(inp.obstacle_map), **tol)
 
 
-def _lockstep_tolerance_ms(a, sim) -> float:
-    return a.lockstep_tolerance_ms if a.lockstep_tolerance_ms is not None else 0.0
+def _lockstep_tolerance_ms(a: FlyOptions, sim) -> float:
+    return a.lockstep_tolerance_ms
 
 
 def _collisions(simsum):
@@ -336,7 +338,7 @@ def _collisions(simsum):
     return c
 
 
-def _summary(r, inp, a, lockstep: bool, wall_s: float, link) -> dict:
+def _summary(r, inp, a: FlyOptions, lockstep: bool, wall_s: float, link) -> dict:
     """A flown mission's fields (FlightSummary's); run_fly adds the sections it owns."""
     fin = lambda x: None if x is None or not np.isfinite(x) else round(float(x), 4)  # noqa: E731
     return {

@@ -17,6 +17,7 @@ from .. import defaults
 from ..config import ConfigError, check_point_free, load_gains, load_map, load_scenario, load_vehicle
 from ..config.maps import empty_map
 from ..paths import resolve_config
+from .options import FLY, FlyOptions
 
 
 def _flag(kind: str, flag: str, value: str) -> str:
@@ -41,12 +42,13 @@ class FlyInputs:
     world_path: str | None = None    # --sense: the world the bundled simulator's sensors see
 
 
-def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
-    """Scenario first, flags override. Raises ConfigError naming the file/flag and field."""
-    sc = load_scenario(_flag("scenarios", "--scenario", a.scenario)) if getattr(a, "scenario", None) else None
+def resolve_inputs(a: FlyOptions, need_goal: bool = True, labels: list | None = None) -> FlyInputs:
+    """Scenario first, flags override. `labels`: how errors name the --via points (PX4's mission
+    items for `offboard mission`). Raises ConfigError naming the file/flag and field."""
+    sc = load_scenario(_flag("scenarios", "--scenario", a.scenario)) if a.scenario else None
     map_path = _flag("maps", "--map", a.map) if a.map else (sc.map_path if sc else None)
-    sense = getattr(a, "sense", None)
-    world_path = (_flag("maps", "--world", a.world) if getattr(a, "world", None) else map_path) if sense else None
+    sense = a.sense
+    world_path = (_flag("maps", "--world", a.world) if a.world else map_path) if sense else None
     if sense and not a.map:
         map_path = None                               # sensing only: the companion knows nothing in advance
     if map_path is None and not sense:
@@ -55,10 +57,10 @@ def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
         raise ConfigError("command line", "--world", "--sense with the bundled simulator needs the world its "
                                                      "sensors see (--world FILE, --scenario or --map)")
     if map_path is None:                              # an empty prior in the world's frame (coordinates only)
-        frame = getattr(a, "frame", None) or (load_map(world_path).frame if world_path else "ENU")
+        frame = a.frame or (load_map(world_path).frame if world_path else "ENU")
         m = dataclasses.replace(empty_map(frame), path="<sensed>")
     else:
-        m = load_map(map_path, getattr(a, "voxel", None))
+        m = load_map(map_path, a.voxel)
     if a.vehicle:
         vpath = _flag("vehicles", "--vehicle", a.vehicle)
     elif sc and sc.fly:
@@ -74,43 +76,43 @@ def resolve_inputs(a, need_goal: bool = True) -> FlyInputs:
     else:
         gpath = str(resolve_config("gains", defaults.RATE_GAINS.get(vehicle.name, defaults.FALLBACK_RATE_GAINS)))
     gains = load_gains(gpath)
-    goal = np.array(a.goal, float) if getattr(a, "goal", None) else (sc.goal_map if sc else m.goal_map)
+    goal = np.array(a.goal, float) if a.goal else (sc.goal_map if sc else m.goal_map)
     if goal is None and need_goal:
         raise ConfigError("command line", "--goal", "a goal is required (--goal X Y Z or --scenario FILE)")
     start = np.array(a.start, float) if a.start else (sc.start_map if sc else m.start_map)
-    via = [np.array(w, float) for w in (getattr(a, "waypoints", None) or getattr(a, "via", None) or [])]
-    labels = list(getattr(a, "waypoint_labels", None) or [f"--via {k}" for k in range(len(via))])
+    via = [np.array(w, float) for w in a.via]
+    labels = list(labels or [f"--via {k}" for k in range(len(via))])
     for name, p in (("--goal", goal), ("--start", start), *zip(labels, via)):
         if p is not None:
             if not np.all(np.isfinite(p)):
                 raise ConfigError("command line", name, f"{list(p)} is not a finite point")
             check_point_free(m, p, map_path, name, margin=margin_for_points(a, vehicle))
-    t_max = a.t_max if getattr(a, "t_max", None) else (sc.fly.t_max_s if sc and sc.fly else defaults.T_MAX_S)
+    t_max = a.t_max if a.t_max else (sc.fly.t_max_s if sc and sc.fly else FLY["t_max"].fallback)
     tol = (sc.position_tol_m, sc.velocity_tol_mps) if sc is not None and sc.tolerance_given else None
     return FlyInputs(map_path or "<sensed>", m, vpath, vehicle, gpath, gains, start, goal, t_max,
                      sc.name if sc else Path(map_path or world_path or "sensed").stem, tol, via, world_path)
 
 
-def signing_options(a) -> SigningOptions:
+def signing_options(a: FlyOptions) -> SigningOptions:
     """--signing-key / --require-signing as typed values; MAVSDK 4 has no MAVLink 2 signing.
     Raises SigningError (docs/ROBUSTNESS.md)."""
-    opts = SigningOptions.from_flags(getattr(a, "signing_key", None), bool(getattr(a, "require_signing", False)))
-    if opts.enabled and getattr(a, "backend", "pymavlink") == "mavsdk":
+    opts = SigningOptions.from_flags(a.signing_key, bool(a.require_signing))
+    if opts.enabled and a.backend == "mavsdk":
         raise SigningError("--backend mavsdk cannot be used on a signed link (MAVSDK 4 has no MAVLink 2 "
                            "signing); use --backend pymavlink with --signing-key")
     return opts
 
 
-def margin_for_points(a, vehicle) -> float:
+def margin_for_points(a: FlyOptions, vehicle) -> float:
     """A start or goal must leave room for the vehicle's body. Nearer than the safety margin is
     accepted: that obstacle's margin shrinks to fit (controller.fitted_margins, a note says so)."""
     return float(vehicle.radius_m)
 
 
-def baseline_overrides(a) -> dict:
+def baseline_overrides(a: FlyOptions) -> dict:
     """--baseline-gain KEY=VALUE ... as a dict (checked by BaselineGains.with_overrides)."""
     out = {}
-    for item in getattr(a, "baseline_gain", None) or []:
+    for item in a.baseline_gain:
         k, sep, v = item.partition("=")
         if not sep:
             raise ValueError(f"--baseline-gain {item!r}: expected KEY=VALUE")
@@ -125,35 +127,35 @@ def follower_for(route, ctl, g):
                          c_v=g.route_speed_per_m, v_min=g.route_v_min_mps)
 
 
-def bundled_estimator(a, vehicle) -> str:
+def bundled_estimator(a: FlyOptions, vehicle) -> str:
     """What the bundled simulator's telemetry is: its --estimator (fly's, or one passed with
     --sim-arg), else the vehicle file's sim.estimator (off: the true state)."""
-    extra = list(getattr(a, "sim_arg", None) or [])
+    extra = list(a.sim_arg)
     for i, x in enumerate(extra):
         if x.startswith("--estimator="):
             return x.split("=", 1)[1]
         if x == "--estimator" and i + 1 < len(extra):
             return extra[i + 1]
-    if getattr(a, "estimator", None):
+    if a.estimator:
         return a.estimator
     return str((getattr(vehicle, "sim", None) or {}).get("estimator", "off"))
 
 
-def margin_parts(a, vehicle) -> tuple[float, str]:
+def margin_parts(a: FlyOptions, vehicle) -> tuple[float, str]:
     """(margin m, how it was made): --clearance-margin, else the vehicle's radius plus the bound on
     its position estimate's error, which the bundled simulator with its estimator off does not have
     (its telemetry is the true state)."""
-    if getattr(a, "clearance_margin", None) is not None:
+    if a.clearance_margin is not None:
         return float(a.clearance_margin), "--clearance-margin"
     r, e = float(vehicle.radius_m), float(vehicle.position_error_m)
-    if getattr(a, "connect", None) is None and bundled_estimator(a, vehicle) == "off":
+    if a.connect is None and bundled_estimator(a, vehicle) == "off":
         return r, f"radius {r:g} m; the bundled simulator's telemetry is the truth (--estimator off)"
     if e <= 0:
         return r, f"radius {r:g} m; the vehicle file gives no position-error bound"
     return r + e, f"radius {r:g} m + position-estimate error bound {e:g} m"
 
 
-def safety_margin(a, vehicle) -> float:
+def safety_margin(a: FlyOptions, vehicle) -> float:
     """Obstacles grow by this (margin_parts)."""
     return margin_parts(a, vehicle)[0]
 
@@ -163,26 +165,25 @@ def safety_margin(a, vehicle) -> float:
 ESTIMATE_TOL = (0.5, 0.5)
 
 
-def goal_tolerance(a, inp, estimated: bool):
+def goal_tolerance(a: FlyOptions, inp, estimated: bool):
     """A scenario's stated tolerance, no tighter than an estimated state can meet (said once)."""
     tol = inp.tolerance
     if tol is None or not estimated:
         return tol
     wide = (max(tol[0], ESTIMATE_TOL[0]), max(tol[1], ESTIMATE_TOL[1]))
-    if wide != tuple(tol) and not getattr(a, "quiet", False):
+    if wide != tuple(tol) and not a.quiet:
         print(f"offboard fly: note: the scenario's goal tolerance {tol[0]:g} m / {tol[1]:g} m/s is tighter than an "
               f"estimated state holds still; using {wide[0]:g} m / {wide[1]:g} m/s (--pos-tol/--vel-tol set it)",
               file=sys.stderr)
     return wide
 
 
-def criteria(a, tolerance=None) -> dict:
+def criteria(a: FlyOptions, tolerance=None) -> dict:
     """The goal and climb criteria: the command line's, else a scenario's stated tolerance
     (position, velocity), else MissionConfig's defaults."""
-    names = {"pos_tol": "pos_tol_m", "vel_tol": "vel_tol_mps", "dwell": "dwell_s",
-             "climb_timeout": "climb_timeout_s"}
     out = {}
     if tolerance is not None:
         out["pos_tol_m"], out["vel_tol_mps"] = float(tolerance[0]), float(tolerance[1])
-    out.update({key: float(getattr(a, flag)) for flag, key in names.items() if getattr(a, flag, None) is not None})
+    given = {"pos_tol_m": a.pos_tol, "vel_tol_mps": a.vel_tol, "dwell_s": a.dwell, "climb_timeout_s": a.climb_timeout}
+    out.update({key: float(v) for key, v in given.items() if v is not None})
     return out

@@ -15,6 +15,7 @@ take-off, naming the item; so is a leg with no route.
 """
 from __future__ import annotations
 
+import dataclasses
 import sys
 from dataclasses import dataclass, field
 
@@ -108,7 +109,7 @@ def plan_mission(items, origin, home, here_ned) -> MissionPlan:
     return plan
 
 
-def run_mission(a, log) -> int:
+def run_mission(a, log) -> int:    # a: FlyOptions (offboard/mission/options.py), without scenario/goal/via/start
     """Download PX4's mission, check it, and fly it with `offboard fly` (its options apply)."""
     from ..config import ConfigError
     from ..link import LinkError
@@ -136,13 +137,12 @@ def run_mission(a, log) -> int:
     for note in plan.notes:
         print(f"offboard mission: note: {note}", file=sys.stderr)
     to_map = m.to_map_frame
-    a.goal = [float(x) for x in to_map(plan.points_ned[-1])]
-    a.waypoints = [[float(x) for x in to_map(p)] for p in plan.points_ned[:-1]]
-    a.waypoint_labels = plan.labels
-    if plan.takeoff_ned is not None:
-        a.start = [float(x) for x in to_map(plan.takeoff_ned)]
-    a.land = a.land or plan.end == "land"
+    a = dataclasses.replace(
+        a, goal=tuple(float(x) for x in to_map(plan.points_ned[-1])),
+        via=tuple(tuple(float(x) for x in to_map(p)) for p in plan.points_ned[:-1]),
+        start=tuple(float(x) for x in to_map(plan.takeoff_ned)) if plan.takeoff_ned is not None else a.start,
+        land=a.land or plan.end == "land")
     if not a.quiet:
-        print(f"offboard mission: {len(got.items)} items: take-off {'to ' + str(a.start) if a.start else 'none'}, "
+        print(f"offboard mission: {len(got.items)} items: take-off {'to ' + str(list(a.start)) if a.start else 'none'}, "
               f"{len(plan.points_ned)} points, then {'land' if a.land else 'Hold'}", file=sys.stderr)
-    return run_fly(a, log)
+    return run_fly(a, log, labels=plan.labels)

@@ -24,6 +24,7 @@ from ..outcome import Outcome
 from ..spin import DEFAULT_SPIN_S
 from .clock import LockstepClock, LockstepStall, RealtimeClock
 from .controller import Controller
+from .options import FLY as FLY_OPTIONS
 from .progress import ProgressMonitor
 
 MAV_CMD_DO_SET_MODE, MAV_CMD_COMPONENT_ARM_DISARM = mv.MAV_CMD_DO_SET_MODE, mv.MAV_CMD_COMPONENT_ARM_DISARM
@@ -67,22 +68,23 @@ class MissionConfig:
     start_ned: np.ndarray | None = None     # climb target when the vehicle starts on the ground
     rate_hz: float = defaults.RATE_HZ
     lockstep: bool = False
-    lockstep_tolerance_ms: float = 0.0       # see LockstepClock
-    lockstep_resend_s: float = 0.1           # LockstepClock's re-send timeout (wall)
+    lockstep_tolerance_ms: float = FLY_OPTIONS["lockstep_tolerance_ms"].default    # see LockstepClock
+    lockstep_resend_s: float = FLY_OPTIONS["lockstep_resend_ms"].default / 1000.0  # LockstepClock's re-send timeout (wall)
     lockstep_spin_s: float = DEFAULT_SPIN_S           # LockstepClock: poll this long before blocking (offboard.spin)
     t_max_s: float = defaults.T_MAX_S                   # mission time from the first OFFBOARD request
     land: bool = False
     hold_at_goal: bool = False               # daemon: stay in OFFBOARD at the goal
-    loiter_s: float = 0.0                    # fly: hold the goal under the law this long first
+    loiter_s: float = FLY_OPTIONS["loiter_s"].default   # fly: hold the goal under the law this long first
     # Reached: within pos_tol_m and below vel_tol_mps for dwell_s on end (PX4's estimate is noisy:
-    # docs/COMPANION.md "Goal and climb criteria" gives the measured noise behind the defaults).
-    pos_tol_m: float = 0.5
-    vel_tol_mps: float = 0.5
-    dwell_s: float = 1.0
+    # docs/COMPANION.md "Goal and climb criteria" gives the measured noise behind the defaults; they
+    # are the command options' fallbacks, declared once in offboard/mission/options.py).
+    pos_tol_m: float = FLY_OPTIONS["pos_tol"].fallback
+    vel_tol_mps: float = FLY_OPTIONS["vel_tol"].fallback
+    dwell_s: float = FLY_OPTIONS["dwell"].fallback
     climb_tol_m: float = 0.5
     climb_vel_tol_mps: float = 0.5
     climb_dwell_s: float = 0.5
-    climb_timeout_s: float = 30.0
+    climb_timeout_s: float = FLY_OPTIONS["climb_timeout"].fallback
     stale_s: float = 0.5
     prestream_s: float = 1.0
     mode_timeout_s: float = 3.0              # heartbeats come at 1 Hz
