@@ -187,3 +187,12 @@ def test_the_checker_sees_a_planted_second_declaration(tmp_path):
                  "    return getattr(a, 'pos_tol', None)\n")
     got = stray(p)
     assert len(got) == 2 and "--pos-tol added" in got[0] and "'pos_tol'" in got[1], got
+
+
+def test_the_runners_read_their_options_as_records():
+    for runner, t in spec.RUNNER_OPTIONS.items():
+        f = {"runner": runner, "options": t.read(spec.Fields({}, "s.yaml", "runner_options"))}
+        o = spec.runner_options(f)
+        assert dataclasses.asdict(o) == f["options"] and type(o).__name__ == f"{runner.capitalize()}Options"
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            setattr(o, "t_max_s", 1.0)

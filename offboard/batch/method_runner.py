@@ -27,7 +27,8 @@ def run_inprocess_method(f: dict, scene_map, keep_trace: bool = False):
     from ..mission.methods import make_controller
     from ..mission.routing import plan_for
     from ..route import NoRouteError
-    meth, o = f["method"], f["options"]
+    from .spec import runner_options
+    meth, o = f["method"], runner_options(f)
     m = scene_map(f["scene"])
     veh = load_vehicle(f["vehicle_file"])
     gains = parse_gains(dict(f["gains"]), f["gains_file"])
@@ -43,7 +44,7 @@ def run_inprocess_method(f: dict, scene_map, keep_trace: bool = False):
             src = follower_for(route, ctl, gains).update
     except NoRouteError as exc:
         return {"outcome": Outcome.NO_ROUTE.value, "reason": str(exc), "reached": False, "collisions": None}
-    tr = fly_rate(ctl, m, start, goal, o["t_max_s"], meth["rate_hz"], o["pos_tol_m"], o["vel_tol_mps"], goal_source=src)
+    tr = fly_rate(ctl, m, start, goal, o.t_max_s, meth["rate_hz"], o.pos_tol_m, o.vel_tol_mps, goal_source=src)
     radius = float(veh.radius_m)
     contact = tr.clearance_m < radius
     n_coll = collision_count(tr.clearance_m, radius)

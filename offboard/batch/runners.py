@@ -35,7 +35,7 @@ from ..mission.options import FLY, FlyOptions, fly_argv
 from ..outcome import Outcome
 from ..scenes import GENERATORS
 from ..summary import FlightSummary
-from .spec import GAIN_KEYS, SENSING_AXES, flight_key
+from .spec import GAIN_KEYS, SENSING_AXES, flight_key, runner_options
 
 # differ between runs of the same flight (mavlink's sim_time_s is the simulator's clock at exit,
 # after fly's hand-over to Hold, which waits on wall-clock timeouts)
@@ -131,12 +131,12 @@ def run_inprocess(f: dict, keep_trace: bool = False):
     m = scene_map(f["scene"])
     veh = load_vehicle(f["vehicle_file"])
     gains = parse_gains(dict(f["gains"]), f["gains_file"])
-    o = f["options"]
+    o = runner_options(f)
     params = LawParams.from_config(veh, gains)
     plant_drag = None
-    if o.get("drag_nspm") is not None:
-        params = replace(params, c_drag=float(o["drag_nspm"]))
-        plant_drag = float(o["drag_nspm"])
+    if o.drag_nspm is not None:
+        params = replace(params, c_drag=float(o.drag_nspm))
+        plant_drag = float(o.drag_nspm)
     obs = ObstacleSet.from_map(m)
     cert = _certificate(veh, gains, obs, 1e-6)
     radius = float(veh.radius_m)
@@ -155,9 +155,9 @@ def run_inprocess(f: dict, keep_trace: bool = False):
             contact["in"] = False
 
     start, goal = m.from_map_frame(np.array(f["scene"]["start"])), m.from_map_frame(np.array(f["scene"]["goal"]))
-    tr = run(start, goal, params, obs, o["dt_s"], o["t_max_s"], o["pos_tol_m"], o["vel_tol_mps"],
+    tr = run(start, goal, params, obs, o.dt_s, o.t_max_s, o.pos_tol_m, o.vel_tol_mps,
              wind=_wind_kwargs(f), plant_drag=plant_drag,
-             law_knows_mean_wind=(o["wind_compensation"] == "steady"), observer=observer)
+             law_knows_mean_wind=(o.wind_compensation == "steady"), observer=observer)
     if tr.failure and tr.failure.startswith("collision"):
         contact["n"] = max(contact["n"], 1)
         outcome = Outcome.COLLISION
@@ -207,7 +207,7 @@ def sim_flags(f: dict) -> list[str]:
 
 def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
     from ..mission.simproc import SimError, SimProcess
-    o = f["options"]
+    o = runner_options(f)
     tmp = Path(tempfile.mkdtemp(prefix="offboard-batch-"))
     sim = None
     try:
@@ -223,7 +223,7 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
         se = f.get("sensing")
         sim_sense, fly_sense = sensor_flags(se, _free_udp_port())
         sim = SimProcess(api_port=port, map_path=map_path, vehicle=f["vehicle_file"], start_map=start,
-                         lockstep=True, airborne=bool(o["airborne"]), truth_log=str(truth),
+                         lockstep=True, airborne=bool(o.airborne), truth_log=str(truth),
                          extra_args=sim_flags(f) + sim_sense)
         # sensing only: no map (the sensors are the simulator's; fly is told the coordinates' frame)
         known = {"frame": m.frame} if fly_sense and not se["prior_map"] else {"map": map_path}
@@ -235,18 +235,18 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
         mt = f.get("method") or {}
         fly = FlyOptions(   # fly's options, from its declaration (offboard/mission/options.py); the rest its defaults
             connect=f"udpin://127.0.0.1:{port}", lockstep=True, vehicle=f["vehicle_file"], gains=str(gains_path),
-            start=tuple(float(x) for x in start), goal=tuple(float(x) for x in goal), t_max=o["t_max_s"],
-            rate=o["rate_hz"], pos_tol=o["pos_tol_m"], vel_tol=o["vel_tol_mps"], summary=str(summary_path),
+            start=tuple(float(x) for x in start), goal=tuple(float(x) for x in goal), t_max=o.t_max_s,
+            rate=o.rate_hz, pos_tol=o.pos_tol_m, vel_tol=o.vel_tol_mps, summary=str(summary_path),
             log=str(log_path), quiet=True, connect_timeout=30.0,
             method=mt.get("name", FLY["method"].default),
             baseline_gain=tuple(f"{k}={v!r}" for k, v in sorted(mt.get("baseline_gains", {}).items())),
             no_route=bool(mt) and not mt["route"], **known, **fly_sense)
         cmd = [sys.executable, "-m", "offboard", *fly_argv(fly)]
         try:
-            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=o["wall_timeout_s"])
+            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=o.wall_timeout_s)
             err = proc.stderr.strip().splitlines()[-1:] if proc.stderr else []
         except subprocess.TimeoutExpired:
-            return {"outcome": Outcome.WALL_TIMEOUT.value, "reason": f"fly ran over {o['wall_timeout_s']:g} s of wall time",
+            return {"outcome": Outcome.WALL_TIMEOUT.value, "reason": f"fly ran over {o.wall_timeout_s:g} s of wall time",
                     "reached": False, "collisions": None}
         simsum = sim.stop() or {}
         sim = None

@@ -52,20 +52,29 @@ RUNNER_OPTIONS = {
         Param("t_max_s", "float", "s", "flight time limit", 60.0, min=0.1, max=1e5),
         Param("pos_tol_m", "float", "m", "goal reached within this distance", 0.1, min=1e-4, max=100.0),
         Param("vel_tol_mps", "float", "m/s", "... below this speed", 0.05, min=1e-4, max=100.0),
-        Param("drag_nspm", "float", "N s/m", "linear drag of the plant (absent: the vehicle's)", None,
-              min=0.0, max=100.0),
-        Param("wind_compensation", "str", "", "the law knows the mean wind (steady) or not (none)", "steady",
+        Param("drag_nspm", "float", "N s/m", "linear drag of the plant, and known to the law (absent: the vehicle's; "
+              "the paper's quadrotor has none: wind needs drag to act)", None, min=0.0, max=100.0),
+        Param("wind_compensation", "str", "", "steady: the law's known force includes the mean wind's drag (what the "
+              "companion's force observer converges to); none: the law knows nothing of the wind", "steady",
               choices=("steady", "none")))),
     "mavlink": Table("runner_options (mavlink)", "`runner: mavlink`: `offboard fly` against the bundled "
                      "simulator, lockstep (its options from fly's declaration)", (
-        _fly("t_max_s", "t_max", FLY["t_max"].fallback),
+        _fly("t_max_s", "t_max", FLY["t_max"].fallback,
+             "`offboard fly --t-max`: time limit of a flight, from the first OFFBOARD request"),
         _fly("rate_hz", "rate", FLY["rate"].default),
         _fly("pos_tol_m", "pos_tol", 0.2),
         _fly("vel_tol_mps", "vel_tol", 0.2),
         Param("airborne", "bool", "", "the simulator starts hovering at the start", True),
-        Param("wall_timeout_s", "float", "s", "a flight taking longer in wall time is stopped (wall_timeout)",
-              600.0, min=10.0, max=1e5))),
+        Param("wall_timeout_s", "float", "s", "a flight that runs longer in wall time is stopped and recorded as "
+              "`wall_timeout`", 600.0, min=10.0, max=1e5))),
 }
+# a flight's runner options as the runners read them (the flight itself keeps the JSON-able dict)
+RUNNER_RECORDS = {k: t.dataclass(f"{k.capitalize()}Options", __name__) for k, t in RUNNER_OPTIONS.items()}
+
+
+def runner_options(f: dict):
+    """The flight's `options` as its runner's frozen record (InprocessOptions, MavlinkOptions)."""
+    return RUNNER_RECORDS[f["runner"]](**f["options"])
 WIND_KEYS = {"speed_mps", "from_deg", "vertical_mps", "turbulence", "turbulence_intensity", "seed", "altitude_m"}
 FAULT_KEYS = {"in", "out", "seed", "links"}
 GAIN_KEYS = [f.name for f in fields(Gains)]
