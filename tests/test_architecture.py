@@ -303,3 +303,12 @@ def test_only_the_entry_points_import_fly():
     bad = [f"{e.file}:{e.line}" for e in ig.edges(REPO, TOPS)
            if e.dst == "offboard.mission.fly" and e.file not in FLY_ENTRY_CALLERS]
     assert not bad, bad
+
+
+def test_the_daemon_uses_only_the_missions_public_names():
+    """The daemon flies with what the mission package makes public (its options through
+    offboard.mission.options.flight_options, the inputs, the runner): no private name (issue 19)."""
+    bad = sorted(f"{_ids(p)}: {n}" for p in sources("offboard/daemon") for n in imports_of(p)
+                 if n.startswith("offboard.mission.") and any(part.startswith("_") for part in n.split(".")[2:]))
+    assert not bad, bad
+    assert "offboard.mission.options.flight_options" in imports_of(REPO / "offboard/daemon/service.py")
