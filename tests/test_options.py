@@ -196,3 +196,23 @@ def test_the_runners_read_their_options_as_records():
         assert dataclasses.asdict(o) == f["options"] and type(o).__name__ == f"{runner.capitalize()}Options"
         with pytest.raises(dataclasses.FrozenInstanceError):
             setattr(o, "t_max_s", 1.0)
+
+
+def stated_defaults(text: str) -> list[tuple[str, str]]:
+    """(`--flag`, number) wherever a text says "`--flag ...` (default N)"."""
+    return re.findall(r"`(--[a-z0-9-]+)[^`]*`[^`|(]{0,40}\(default ([-0-9.e+]+)\)", text)
+
+
+def test_the_docs_state_the_declared_defaults():
+    """A default the docs repeat for an option is the declaration's (the rows themselves are generated)."""
+    by_flag = {o.flag: o for o in FLY.params + DAEMON.params}
+    bad = []
+    for p in sorted((REPO / "docs").glob("*.md")) + [REPO / "README.md"]:
+        for flag, n in stated_defaults(p.read_text()):
+            o = by_flag.get(flag)
+            if o is not None:
+                d = o.fallback if o.default is None else o.default
+                if not isinstance(d, (int, float)) or float(n) != float(d):
+                    bad.append(f"{p.name}: {flag} (default {n}), declared {o.default_text()}")
+    assert not bad, bad
+    assert stated_defaults("`--rate HZ` (default 7)") == [("--rate", "7")]     # the scan sees a planted one
