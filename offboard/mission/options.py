@@ -129,7 +129,8 @@ def _g(x) -> str:
 
 def opt(name: str, type: str, unit: str, doc: str, default: Any = None, **kw) -> Option:
     if "fallback" in kw:                 # the number absence comes to, written once: in `absent` from here
-        kw["absent"] = kw.get("absent", "{fallback}").format(fallback=_g(kw["fallback"]))
+        kw["absent"] = kw.get("absent", "{fallback}")
+    kw["absent"] = kw.get("absent", "").format(fallback=_g(kw.get("fallback")), const=_g(kw.get("const")))
     return Option(name=name, type=type, unit=unit, doc=doc, default=default, **kw)
 
 
@@ -224,7 +225,7 @@ FLY_ONLY = (  # `fly`'s own; `mission` drops the first four (PX4's mission items
         absent="--world's, else ENU"),
     opt("obstacle_distance", "float", "Hz", "show PX4 what the law sees: OBSTACLE_DISTANCE (72 bins, LOCAL_NED), "
         "for PX4's Collision Prevention after a takeover, QGC and the ULog (docs/SENSING.md)",
-        min=0.0, gt=True, max=50.0, const=10.0, metavar="HZ", absent="not sent; the flag alone: 10 Hz"),
+        min=0.0, gt=True, max=50.0, const=10.0, metavar="HZ", absent="not sent; the flag alone: {const} Hz"),
     opt("sensor_listen", "int", "", "with --sense: the UDP port the sensors' streams arrive on (0: a free one)",
         0, min=0, max=65535, metavar="PORT"),
 )
