@@ -157,9 +157,9 @@ FLIGHT = (
     opt("connect_timeout", "float", "s", "seconds to wait for the autopilot", 10.0, min=0.0, gt=True),
     opt("clearance_margin", "float", "m", "safety margin: obstacles are grown by it in the law and the abort "
         "check", min=0.0, absent="the vehicle's radius_m + position_error_m"),
-    opt("pos_tol", "float", "m", "goal reached within this distance", min=0.0, gt=True, max=100.0,
+    opt("pos_tol", "float", "m", "goal reached within this distance", min=0.0, max=100.0,
         absent="the scenario's tolerance, else {fallback}", fallback=0.5),
-    opt("vel_tol", "float", "m/s", "... below this speed", min=0.0, gt=True, max=100.0,
+    opt("vel_tol", "float", "m/s", "... below this speed", min=0.0, max=100.0,
         absent="the scenario's tolerance, else {fallback}", fallback=0.5),
     opt("dwell", "float", "s", "... held this long", min=0.0, fallback=1.0),
     opt("climb_timeout", "float", "s", "give up the climb to the start after this", min=0.0, gt=True,
