@@ -616,8 +616,13 @@ class Mission:
         # on the ground also when the estimate is at it or near it before the land detector says so
         # (a failsafe descent the restarted daemon finds: a goto from there, straight to FLY, touched
         # the ground on the way and was a "ground contact"): such a start climbs first
+        # ... or will be by the time the law has the vehicle: a descent goes on through the
+        # prestream and up to a heartbeat's confirmation of OFFBOARD (CI once saw a restarted
+        # daemon pick FLY at ~1 m in PX4's failsafe descent and meet the ground before its climb)
+        lead_s = self.cfg.prestream_s + 1.0
+        sinking = max(float(s.v_ned[2]), 0.0) if np.all(np.isfinite(s.v_ned)) else 0.0
         on_ground = ((not s.armed) or s.landed_state == LANDED_ON_GROUND
-                     or (h is not None and h < LOW_START_M))
+                     or (h is not None and h - sinking * lead_s < LOW_START_M))
         self._needs_climb = on_ground
         if on_ground:
             if self.cfg.start_ned is not None:
