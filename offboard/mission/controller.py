@@ -109,6 +109,10 @@ class Controller:
         self.map, self._growth, self._ground = obstacle_map, None, None
         self.obstacles = inflated(obstacle_map, self.margin_m)
 
+    def ground_z_ned(self) -> float | None:
+        """The law's ground plane (NED z, m), the map's before the first fit_margin; None: none."""
+        return self._ground if self._ground is not None else getattr(self.map, "ground_z_ned", None)
+
     def fit_margin(self, points_ned, pad_ned=None) -> list[tuple[str, float]]:
         """Grow each obstacle by the safety margin, or less where a take-off point, start or goal
         is nearer (fitted_margins); rebuilds the law's obstacle set only when that changes.

@@ -440,7 +440,7 @@ class Mission:
 
     def _height(self, s) -> float | None:
         """Estimated height above the ground (the pad's estimate where the flight began on it)."""
-        g = self.ctl._ground
+        g = self.ctl.ground_z_ned()
         if g is None or not s.has_position:
             return None
         return float(g) - float(s.p_ned[2])
@@ -467,7 +467,7 @@ class Mission:
                 self._offboard_confirmed = True
                 self.log("offboard_confirmed", armed=s.armed)
                 if s.armed:
-                    self._enter(CLIMB if self._needs_climb else FLY)
+                    self._take_over(s)
                 else:
                     self.link.arm(True)
                     self._enter(ARMING)
@@ -479,7 +479,7 @@ class Mission:
                 self._abort_with_hold(Outcome.REFUSED, f"arm refused (MAV_RESULT {refused})")
             elif s.armed:
                 self.log("armed")
-                self._enter(CLIMB if self._needs_climb else FLY)
+                self._take_over(s)
             elif self._timed_out(cfg.mode_timeout_s):
                 self._finish(Outcome.REFUSED, "arm not shown by HEARTBEAT")
         elif self.phase == CLIMB:
@@ -611,14 +611,23 @@ class Mission:
             self._neutral = False
             self._request_hold()
 
+    def _take_over(self, s) -> None:
+        """The law has the vehicle: CLIMB or FLY. A start judged airborne is judged again here on
+        the height now: PX4's failsafe descent goes on through the prestream and the wait for
+        OFFBOARD, and a vehicle that met the ground meanwhile climbs first (it is not a crash)."""
+        if not self._needs_climb:
+            h = self._height(s)
+            if s.landed_state == LANDED_ON_GROUND or (h is not None and h < LOW_START_M):
+                self.log("start_rejudged", height_m=None if h is None else round(h, 3))
+                self._choose_target(s)
+        self._enter(CLIMB if self._needs_climb else FLY)
+
     def _choose_target(self, s) -> None:
         h = self._height(s)
-        # on the ground also when the estimate is at it or near it before the land detector says so
-        # (a failsafe descent the restarted daemon finds: a goto from there, straight to FLY, touched
-        # the ground on the way and was a "ground contact"): such a start climbs first
-        # ... or will be by the time the law has the vehicle: a descent goes on through the
-        # prestream and up to a heartbeat's confirmation of OFFBOARD (CI once saw a restarted
-        # daemon pick FLY at ~1 m in PX4's failsafe descent and meet the ground before its climb)
+        # on the ground also when the estimate is near it before the land detector says so, or will
+        # be by the time the law has the vehicle (a failsafe descent goes on through the prestream
+        # and a heartbeat's confirmation of OFFBOARD): such a start climbs first; _take_over
+        # judges again on the height then
         lead_s = self.cfg.prestream_s + 1.0
         sinking = max(float(s.v_ned[2]), 0.0) if np.all(np.isfinite(s.v_ned)) else 0.0
         on_ground = ((not s.armed) or s.landed_state == LANDED_ON_GROUND
