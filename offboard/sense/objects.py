@@ -86,13 +86,12 @@ def _slab_rectangles(occ2: np.ndarray, ij0: np.ndarray, h: float) -> list:
     out = []
     for c, sl in enumerate(ndimage.find_objects(lab), start=1):
         (i0, i1), (j0, j1) = (sl[0].start, sl[0].stop), (sl[1].start, sl[1].stop)
+        cells = np.argwhere(lab[sl] == c) + np.array([i0, j0]) + ij0
         if counts[c] >= MIN_FILL * (i1 - i0) * (j1 - j0) or counts[c] <= 6:
             n0, e0 = (i0 + int(ij0[0])) * h, (j0 + int(ij0[1])) * h
             n1, e1 = (i1 + int(ij0[0])) * h, (j1 + int(ij0[1])) * h
-            cells = np.argwhere(lab[sl] == c) + np.array([i0, j0]) + ij0
             out.append(((0.5 * (n0 + n1), 0.5 * (e0 + e1)), (1.0, 0.0), (0.5 * (n1 - n0), 0.5 * (e1 - e0)), cells, (c, sl)))
         else:
-            cells = np.argwhere(lab[sl] == c) + np.array([i0, j0]) + ij0
             out += [r[:3] + (None, (c, sl)) for r in _rectangles(cells, h)]
     return out, lab
 
@@ -176,12 +175,10 @@ def _rounded(cells: list, h: float, box_centre: np.ndarray, box_half: np.ndarray
     a box); its radius is at most ROUND_R_MAX; and the disc covering every outline centre is no
     wider than the box's circumscribed circle. The capsule's radius is the fit's plus ROUND_PAD of
     a voxel (a surface's voxel centres lie either side of it), at most that covering radius.
-    Measured on voxelized trunks against their true outline (docs/SENSING.md): the true surface
-    lies no further outside than it does outside the box, and the shape stands out beyond it
-    less (p90 0.16 m, was 0.22)."""
+    Measured against true outlines: docs/SENSING.md, scripts/sensed_shape_study.py."""
     box = (box_centre, box_half, 0.0)
     xy = np.concatenate(cells) if len(cells) > 1 else cells[0]
-    if len(xy) < ROUND_MIN_CELLS or 2.0 * min(box_half[0], box_half[1]) > 2.0 * ROUND_R_MAX + h:
+    if len(xy) < ROUND_MIN_CELLS or min(box_half[0], box_half[1]) > ROUND_R_MAX + 0.5 * h:
         return box
     lo = xy.min(axis=0) - 1
     g = np.zeros(tuple(xy.max(axis=0) - lo + 2), bool)
