@@ -79,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
         from .config import ConfigError
         from .daemon.config import expand
         try:
-            argv = expand(argv, parser)           # --config FILE: its flags first, the command line's win
+            argv = expand(argv)           # --config FILE: its flags first, the command line's win
         except ConfigError as exc:
             print(f"offboard daemon: error: {exc}", file=sys.stderr)
             return 2

@@ -355,3 +355,27 @@ def test_the_daemon_uses_only_the_missions_public_names():
                  if n.startswith("offboard.mission.") and any(part.startswith("_") for part in n.split(".")[2:]))
     assert not bad, bad
     assert "offboard.mission.options.flight_options" in imports_of(REPO / "offboard/daemon/service.py")
+
+
+def _foreign_private_reads(p: Path) -> list[str]:
+    """`x._name` where x is not self/cls nor a class of the same module: a private name of
+    another object (another module's internals, argparse's)."""
+    tree = ast.parse(p.read_text())
+    own = {n.name for n in ast.walk(tree) if isinstance(n, ast.ClassDef)} | {"self", "cls"}
+    return [f"{_ids(p)}:{n.lineno} {ast.unparse(n)}" for n in ast.walk(tree)
+            if isinstance(n, ast.Attribute) and n.attr.startswith("_") and not n.attr.startswith("__")
+            and not (isinstance(n.value, ast.Name) and n.value.id in own)]
+
+
+def test_no_product_module_reads_another_objects_private_names(tmp_path):
+    """The product's modules reach each other (and argparse) through public names only: the
+    daemon queues a mission's legs with `Mission.queue_legs` and reads its config keys from the
+    options' declaration, not `mission._legs` or `parser._actions` (issue 19)."""
+    generated = REPO / "mavlink_px4" / "dialect.py"          # mavgen's output (pyproject's ruff exclude)
+    bad = [b for p in sources("offboard", "sim", "mavlink_px4") if p != generated for b in _foreign_private_reads(p)]
+    assert not bad, bad
+    planted = tmp_path / "planted.py"
+    planted.write_text("import argparse\n\nclass A:\n    _k = 1\n\n\ndef f(m, parser):\n"
+                       "    return A._k, m._legs, parser._actions, argparse._SubParsersAction\n")
+    assert [b.split(" ", 1)[1] for b in _foreign_private_reads(planted)] == [
+        "m._legs", "parser._actions", "argparse._SubParsersAction"]

@@ -1,7 +1,7 @@
 """The daemon's configuration file (`offboard daemon --config FILE`, e.g. /etc/offboard/daemon.yaml):
 a YAML mapping whose keys are the daemon's flags without the dashes (`connect`, `map`, `log_dir`,
 `start: [x, y, z]`, `lockstep: true`, ...). Flags on the command line override the file. Each value
-is checked by the flag's own parser; an unknown key, a wrong value or a file that is not a mapping
+is checked as its flag is (the declaration, offboard/mission/options.py); an unknown key, a wrong value or a file that is not a mapping
 is one error line naming the file and the key (and the closest valid key)."""
 from __future__ import annotations
 
@@ -12,16 +12,33 @@ from pathlib import Path
 import yaml
 
 from ..config import ConfigError
+from ..mission.options import DAEMON
 
 
-def _daemon_actions(parser: argparse.ArgumentParser) -> dict:
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))   # noqa: SLF001
-    d = sub.choices["daemon"]
-    return {a.dest: a for a in d._actions if a.option_strings and a.dest not in ("help", "config")}
+def _options() -> dict:
+    return {o.name: o for o in DAEMON.params if o.name != "config"}
 
 
-def config_tokens(path: str, parser: argparse.ArgumentParser) -> list[str]:
-    """The command-line tokens a config file stands for (checked, in the file's key order)."""
+def _checked(path: Path, key: str, o, v) -> str:
+    """One value of option `o` as its command-line text, checked as the flag would check it."""
+    if v is None:
+        raise ConfigError(str(path), key, "no value")
+    if isinstance(v, (dict, list)):
+        raise ConfigError(str(path), key, f"expected one value, got {v!r}")
+    conv = o.converter()
+    if conv is not None:
+        try:
+            conv(str(v))
+        except argparse.ArgumentTypeError as exc:
+            raise ConfigError(str(path), key, str(exc)) from None
+    if o.choices is not None and str(v) not in o.choices:
+        raise ConfigError(str(path), key, f"{v!r} is not one of {', '.join(o.choices)}")
+    return str(v)
+
+
+def config_tokens(path: str) -> list[str]:
+    """The command-line tokens a config file stands for (checked, in the file's key order): each
+    key an option of the daemon's declaration (offboard/mission/options.py DAEMON)."""
     p = Path(path)
     try:
         doc = yaml.safe_load(p.read_text())
@@ -33,39 +50,32 @@ def config_tokens(path: str, parser: argparse.ArgumentParser) -> list[str]:
         return []
     if not isinstance(doc, dict):
         raise ConfigError(str(p), "--config", "expected a mapping of the daemon's flags (connect: URL, map: FILE, ...)")
-    actions = _daemon_actions(parser)
+    options = _options()
     out: list[str] = []
     for key, value in doc.items():
-        name = str(key).replace("-", "_")
-        act = actions.get(name)
-        if act is None:
-            near = difflib.get_close_matches(name, list(actions), n=1)
-            raise ConfigError(str(p), str(key), "not a daemon option" + (f" (did you mean {near[0]!r}?)" if near else ""))
-        flag = act.option_strings[-1]
-        if isinstance(act, argparse._StoreTrueAction):                              # noqa: SLF001
+        key = str(key)
+        o = options.get(key.replace("-", "_"))
+        if o is None:
+            near = difflib.get_close_matches(key.replace("-", "_"), list(options), n=1)
+            raise ConfigError(str(p), key, "not a daemon option" + (f" (did you mean {near[0]!r}?)" if near else ""))
+        if o.type == "bool":
             if not isinstance(value, bool):
-                raise ConfigError(str(p), str(key), f"expected true or false, got {value!r}")
-            out += [flag] if value else []
+                raise ConfigError(str(p), key, f"expected true or false, got {value!r}")
+            out += [o.flag] if value else []
             continue
-        values = value if isinstance(value, list) else [value]
-        want = act.nargs if isinstance(act.nargs, int) else 1
-        if len(values) != want or any(isinstance(v, (dict, list)) for v in values):
-            raise ConfigError(str(p), str(key), f"expected {want} value{'s' if want > 1 else ''}, got {value!r}")
-        for v in values:
-            if v is None:
-                raise ConfigError(str(p), str(key), "no value")
-            if act.type is not None:
-                try:
-                    act.type(str(v))
-                except (argparse.ArgumentTypeError, ValueError, TypeError) as exc:
-                    raise ConfigError(str(p), str(key), str(exc)) from None
-            if act.choices is not None and str(v) not in act.choices:
-                raise ConfigError(str(p), str(key), f"{v!r} is not one of {', '.join(act.choices)}")
-        out += [flag, *map(str, values)]
+        item = o.item if o.type == "list" else o.type
+        each = value if o.type == "list" and isinstance(value, list) else [value]   # a list: the flag repeated
+        for v in each:
+            if item == "float[3]":
+                if not isinstance(v, list) or len(v) != 3:
+                    raise ConfigError(str(p), key, f"expected 3 values, got {v!r}")
+                out += [o.flag, *(_checked(p, key, o, x) for x in v)]
+            else:
+                out += [o.flag, _checked(p, key, o, v)]
     return out
 
 
-def expand(argv: list[str], parser: argparse.ArgumentParser) -> list[str]:
+def expand(argv: list[str]) -> list[str]:
     """`daemon ... --config FILE ...` -> `daemon <the file's flags> ...` (later flags win)."""
     if not argv or argv[0] != "daemon":
         return argv
@@ -80,5 +90,5 @@ def expand(argv: list[str], parser: argparse.ArgumentParser) -> list[str]:
             files.append(tok.split("=", 1)[1])
         else:
             rest.append(tok)
-    tokens = [t for f in files for t in config_tokens(f, parser)]
+    tokens = [t for f in files for t in config_tokens(f)]
     return ["daemon", *tokens, *rest]

@@ -217,7 +217,7 @@ class Daemon:
         rec = sinks[0] if len(sinks) == 1 else _Tee(sinks) if sinks else None
         self.mission = Mission(self.link, self.ctl, cfg, inp.obstacle_map, recorder=rec, log=self.log)
         self.mission.follower = legs[0][1]
-        self.mission._legs = list(legs[1:])
+        self.mission.queue_legs(legs[1:])
         self.mission.progress = ProgressMonitor(inp.gains.stall_window_s, inp.gains.stall_progress_m)
         if legs[0][1] is not None:
             def replan(p_ned, avoid):

@@ -228,8 +228,12 @@ class Mission:
         """Waypoints (daemon `path`): [(goal_ned, follower or None), ...]; each is flown in turn
         (an intermediate one counts once within the goal tolerance, at any speed), the last as a goal."""
         legs = list(legs)
-        self._legs = legs[1:]
+        self.queue_legs(legs[1:])
         self.set_goal(legs[0][0], legs[0][1])
+
+    def queue_legs(self, legs) -> None:
+        """The waypoints after the current goal, flown in turn: [(goal_ned, follower or None), ...]."""
+        self._legs = list(legs)
 
     def set_goal(self, goal_ned, follower=None) -> None:
         """New goal (daemon). In flight it replaces the current one at the next tick; `follower`:

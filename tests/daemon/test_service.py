@@ -44,7 +44,7 @@ def test_the_unit_restarts_on_failure_and_runs_the_daemon_with_its_config():
     assert argv[0] == "/usr/local/bin/offboard" and argv[1] == "daemon"
     assert argv[argv.index("--config") + 1] == "/etc/offboard/daemon.yaml"
     # the command line parses with the shipped config (the example's paths are the vehicle's)
-    full = expand([*argv[1:-1], str(EXAMPLE)], build_parser())
+    full = expand([*argv[1:-1], str(EXAMPLE)])
     a = build_parser().parse_args(full)
     assert a.connect == "serial:///dev/ttyS1:921600" and a.log_dir == "/var/log/offboard"
     assert a.log_dir_max_mb == 200 and a.rate == 100 and a.control.startswith("unix:///run/offboard/")
@@ -66,6 +66,8 @@ def test_systemd_accepts_the_unit(tmp_path):
     ({"start": [1, 2]}, "start: expected 3 values"),
     ({"lockstep": "yes"}, "lockstep: expected true or false"),
     ({"backend": "ros"}, "backend: 'ros' is not one of pymavlink, mavsdk"),
+    ({"config": "other.yaml"}, "config: not a daemon option"),
+    ({"baseline_gain": [["apf_eta", 1]]}, "baseline_gain: expected one value"),
     (["connect"], "expected a mapping"),
 ])
 def test_a_bad_config_file_is_one_line_naming_the_file_and_key(tmp_path, doc, words):
@@ -81,8 +83,16 @@ def test_a_bad_config_file_is_one_line_naming_the_file_and_key(tmp_path, doc, wo
 def test_the_command_line_wins_over_the_file(tmp_path):
     cfg = tmp_path / "daemon.yaml"
     cfg.write_text(yaml.safe_dump({"connect": "udpin://127.0.0.1:5", "rate": 50, "map": "forest"}))
-    a = build_parser().parse_args(expand(["daemon", "--config", str(cfg), "--rate", "80"], build_parser()))
+    a = build_parser().parse_args(expand(["daemon", "--config", str(cfg), "--rate", "80"]))
     assert a.rate == 80 and a.connect == "udpin://127.0.0.1:5" and a.map == "forest"
+
+
+def test_a_repeatable_option_is_a_list_in_the_file(tmp_path):
+    cfg = tmp_path / "daemon.yaml"
+    cfg.write_text(yaml.safe_dump({"connect": "udpin://127.0.0.1:5", "method": "apf",
+                                   "baseline_gain": ["apf_eta=0.8", "apf_rho0=2"], "start": [1, 2, 3]}))
+    a = build_parser().parse_args(expand(["daemon", "--config", str(cfg)]))
+    assert a.baseline_gain == ["apf_eta=0.8", "apf_rho0=2"] and a.method == "apf" and a.start == [1.0, 2.0, 3.0]
 
 
 def _notify_socket(tmp_path):
