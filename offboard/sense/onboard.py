@@ -20,7 +20,7 @@ MIN_RETURN_M = 0.2       # a return nearer the sensor than this (or its own mini
 
 class OnboardMap:
     def __init__(self, stream, base_map, voxel_m: float = 0.2, radius_m: float = 6.0, every_s: float = 0.5,
-                 extrude: bool = False, band_m: float = 3.0, host_clock: bool = False):
+                 extrude: bool = False, band_m: float = 3.0, host_clock: bool = False, see_through: bool = True):
         self.stream, self.base = stream, base_map
         self.vox = VoxelMap(voxel_m)
         VoxelMap.warm_up()
@@ -33,7 +33,9 @@ class OnboardMap:
         self.t_mission = math.nan      # the mission's clock at this tick (the runner sets it; the log's t)
         self.history: list = []        # (t vehicle s, p_ned, occupied voxel centres NED, boxes)
         self._t_next = -1e9
-        self.counts = {"no_pose": 0, "frames": 0, "scans": 0, "updates": 0, "rejected_points": 0}
+        self.see_through = bool(see_through)     # depth frames clear what they look through (_see_through)
+        self.counts = {"no_pose": 0, "frames": 0, "scans": 0, "updates": 0, "rejected_points": 0,
+                       "seen_through": 0}
         self.update_ms: list = []
         self.t_read = None             # perf_counter when this tick read new returns (None: none)
         self.to_setpoint_ms: list = []  # from reading returns to sending the setpoint computed on them
@@ -52,6 +54,24 @@ class OnboardMap:
         keep = np.all(np.isfinite(p), axis=1) & (r >= max(MIN_RETURN_M, float(min_m) if math.isfinite(min_m) else 0.0))
         self.counts["rejected_points"] += int((~keep).sum())
         return p[keep]
+
+    def _see_through(self, x, pose, tv: float) -> None:
+        """The frame's free space, projected: an occupied voxel within the map's reach whose whole
+        footprint on the image saw farther (or nothing within range) loses a miss. Rays carve only
+        up to returns; this clears what the estimate's wander put beside an object (GNSS-aided
+        EKF2 moves 0.2-0.4 m in 3-10 s: a trunk seen over seconds became a smear that closed a
+        gap, docs/SENSING.md)."""
+        if not self.see_through:
+            return
+        keys = self.vox.occupied_keys(tv, pose[0], min(self.radius_m, x.max_m),
+                                      math.inf if self.extrude else self.band_m)
+        if not len(keys):
+            return
+        d = x.depth_mm.astype(float) / 1000.0
+        d[x.depth_mm == 0] = np.inf               # no return: nothing within max range
+        near = max(MIN_RETURN_M, float(x.min_m))
+        self.counts["seen_through"] += self.vox.see_through(keys, pose[0], pose[1], d, x.fx, x.fy, x.cx, x.cy,
+                                                            near, float(x.max_m), tv)
 
     def _off_ground(self, p: np.ndarray) -> np.ndarray:
         if self.ground_z is None or not len(p):
@@ -82,6 +102,7 @@ class OnboardMap:
                 p_hit = self._valid(pose[0], pts.depth_points(x, *pose), x.min_m)
                 self.vox.carve(pose[0], p_hit, tv, stop_short_m=self.vox.h)
                 self.vox.insert(self._off_ground(p_hit), tv)
+                self._see_through(x, pose, tv)
                 self.counts["frames"] += 1
                 fresh += 1
             else:

@@ -85,6 +85,61 @@ def _carve(score, t_seen, t_free, stamp, call, o, shape, h, origin, ends, t, sto
 
 
 @njit(**_OPT)
+def _see_through(score, t_seen, stamp, call, o, shape, h, keys, origin, R_sensor_ned, depth_m, fx, fy, cx, cy,
+                 near_m, far_m, t):
+    """A depth frame's free-space test of occupied voxels: a voxel in the view, between near_m
+    and far_m, whose whole footprint on the image (the pixels its half-diagonal covers, one more
+    each side) has returns farther than it by more than a voxel, or none within range, was looked
+    through: it loses MISS. Returns how many lost it."""
+    H, W = depth_m.shape
+    n_miss = 0
+    half = 0.8660254 * h
+    for n in range(keys.shape[0]):
+        c0 = (keys[n, 0] + 0.5) * h - origin[0]
+        c1 = (keys[n, 1] + 0.5) * h - origin[1]
+        c2 = (keys[n, 2] + 0.5) * h - origin[2]
+        x = R_sensor_ned[0, 0] * c0 + R_sensor_ned[0, 1] * c1 + R_sensor_ned[0, 2] * c2
+        if not (x - half > near_m and x + half < far_m):
+            continue
+        y = R_sensor_ned[1, 0] * c0 + R_sensor_ned[1, 1] * c1 + R_sensor_ned[1, 2] * c2
+        z = R_sensor_ned[2, 0] * c0 + R_sensor_ned[2, 1] * c1 + R_sensor_ned[2, 2] * c2
+        u = cx + fx * y / x - 0.5
+        v = cy + fy * z / x - 0.5
+        ru = int(math.ceil(fx * half / x)) + 1
+        rv = int(math.ceil(fy * half / x)) + 1
+        u0, u1 = int(math.floor(u)) - ru, int(math.ceil(u)) + ru
+        v0, v1 = int(math.floor(v)) - rv, int(math.ceil(v)) + rv
+        if u0 < 0 or v0 < 0 or u1 >= W or v1 >= H:
+            continue                       # not wholly in the view
+        through = True
+        for a in range(v0, v1 + 1):
+            for b in range(u0, u1 + 1):
+                d = depth_m[a, b]
+                if d <= x + half + h:      # a return at or before the voxel (0 = no return is inf here)
+                    through = False
+                    break
+            if not through:
+                break
+        if not through:
+            continue
+        i, j, k = keys[n, 0] - o[0], keys[n, 1] - o[1], keys[n, 2] - o[2]
+        if i < 0 or j < 0 or k < 0 or i >= shape[0] or j >= shape[1] or k >= shape[2]:
+            continue
+        idx = (i * shape[1] + j) * shape[2] + k
+        if stamp[idx] == call or score[idx] <= 0.0:
+            continue
+        stamp[idx] = call
+        val = _value(score, t_seen, idx, t) - MISS
+        if val <= 0.0:
+            score[idx] = 0.0
+        else:
+            score[idx] = val
+            t_seen[idx] = t
+        n_miss += 1
+    return n_miss
+
+
+@njit(**_OPT)
 def _occupied(score, t_seen, o, shape, lo, hi, t, out):
     n = 0
     for i in range(max(0, lo[0]), min(shape[0], hi[0])):
@@ -140,6 +195,8 @@ class VoxelMap:
         v.carve(np.zeros(3), np.array([[1.5, 0.0, 0.0]]), 0.0, 0.5)
         v.insert(np.array([[1.5, 0.0, 0.0]]), 0.0)
         v.occupied_keys(0.0, np.zeros(3), 2.0, 2.0)
+        v.see_through(np.array([[1, 0, 0]]), np.zeros(3), np.eye(3), np.full((8, 8), np.inf), 4.0, 4.0, 4.0, 4.0,
+                      0.2, 10.0, 0.0)
 
     def insert(self, pts_ned: np.ndarray, t: float) -> None:
         pts = np.asarray(pts_ned, float).reshape(-1, 3)
@@ -162,6 +219,19 @@ class VoxelMap:
             self.recentre(o)
         _carve(self.score, self.t_seen, self.t_free, self.stamp, self._next_call(), self.o, self.shape, self.h,
                o, ends, float(t), float(stop_short_m))
+
+    def see_through(self, keys, origin_ned, R_ned_sensor, depth_m, fx: float, fy: float, cx: float, cy: float,
+                    near_m: float, far_m: float, t: float) -> int:
+        """Lower the occupied voxels `keys` that a depth image (H, W metres along the optical axis,
+        inf = no return within far_m) looked through (`_see_through`); the sensor frame is x along
+        the optical axis, y right, z down. Returns how many."""
+        K = np.ascontiguousarray(np.asarray(keys, np.int64).reshape(-1, 3))
+        if self.o is None or not len(K):
+            return 0
+        return int(_see_through(self.score, self.t_seen, self.stamp, self._next_call(), self.o, self.shape, self.h,
+                                K, np.asarray(origin_ned, float), np.ascontiguousarray(np.asarray(R_ned_sensor, float).T),
+                                np.ascontiguousarray(depth_m, dtype=np.float64), float(fx), float(fy), float(cx),
+                                float(cy), float(near_m), float(far_m), float(t)))
 
     def occupied_keys(self, t: float, center_ned=None, radius_m: float = math.inf,
                       band_m: float = math.inf) -> np.ndarray:
