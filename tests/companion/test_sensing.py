@@ -151,6 +151,50 @@ def test_a_planar_ray_through_a_voxel_clears_it():
     assert len(vm.occupied(0.2)) == 0
 
 
+def _camera(depth_m, hfov_deg=90.0):
+    """fx, fy, cx, cy of a square-pixel pinhole whose image is `depth_m`'s shape."""
+    h, w = depth_m.shape
+    fx = (w / 2) / math.tan(math.radians(hfov_deg) / 2)
+    return fx, fx, w / 2, h / 2
+
+
+def test_a_depth_frame_clears_the_voxels_it_looked_through_and_keeps_the_rest():
+    vm = VoxelMap(0.2)
+    # the camera at the origin looking north (FRD = NED): optical x north, y east, z down
+    here = [[3.05, 0.05, 0.05], [3.05, 1.05, 0.05], [6.05, 0.05, 0.05], [0.05, 4.05, 0.05]]
+    for _ in range(3):                                # seen in 3 frames: score 3
+        vm.insert(np.array(here), 0.0)
+    keys = vm.occupied_keys(0.0)
+    d = np.full((60, 80), np.inf)                     # nothing within range ...
+    fx, fy, cx, cy = _camera(d)
+    col = lambda east, north: int(round(cx + fx * east / north - 0.5))   # noqa: E731
+    d[:, col(1.1, 3.1) - 1:col(1.1, 3.1) + 2] = 3.1   # ... but a return right where the 2nd voxel is
+    d[:, col(0.1, 6.1) - 1:col(0.1, 6.1) + 2] = 4.0   # and one in front of the 3rd (a nearer thing hides it)
+    for t in (0.1, 0.2, 0.3, 0.4):                    # 4 frames look through it: 3 - 4 x 0.5 < 1
+        assert vm.see_through(keys, np.zeros(3), np.eye(3), d, fx, fy, cx, cy, 0.2, 10.0, t) == 1
+    left = {tuple(np.round(c, 2)) for c in vm.occupied(0.4)}
+    assert left == {(3.1, 1.1, 0.1), (6.1, 0.1, 0.1), (0.1, 4.1, 0.1)}   # the seen one, the hidden, the unseen
+    # beyond the camera's range it proves nothing: a voxel at 5 m with a 5 m camera stays
+    far = VoxelMap(0.2)
+    for _ in range(3):
+        far.insert(np.array([[5.05, -0.95, 0.05]]), 0.0)
+    assert far.see_through(far.occupied_keys(0.0), np.zeros(3), np.eye(3), np.full((60, 80), np.inf),
+                           fx, fy, cx, cy, 0.2, 5.0, 0.1) == 0
+
+
+def test_a_return_at_a_voxels_edge_keeps_it():
+    # the voxel's footprint on the image is all its pixels: one return among them keeps it
+    vm = VoxelMap(0.2)
+    vm.insert(np.array([[3.05, 0.05, 0.05]]), 0.0)
+    vm.insert(np.array([[3.05, 0.05, 0.05]]), 0.0)
+    d = np.full((60, 80), np.inf)
+    fx, fy, cx, cy = _camera(d)
+    u = cx + fx * 0.1 / 3.1 - 0.5
+    d[int(round(cy + fy * 0.1 / 3.1 - 0.5)), int(math.ceil(u)) + 2] = 3.0    # at the footprint's edge
+    assert vm.see_through(vm.occupied_keys(0.0), np.zeros(3), np.eye(3), d, fx, fy, cx, cy, 0.2, 10.0, 0.1) == 0
+    assert len(vm.occupied(0.1)) == 1
+
+
 def test_depth_points_land_where_the_camera_looks():
     img = np.zeros((3, 3), np.uint16)
     img[1, 1] = 2000                                                 # the centre pixel, 2 m
@@ -227,3 +271,24 @@ def test_what_a_sensor_barely_sees_is_seen_and_nothing_is_hit(tmp_path, scene, s
     assert _truth_min_clearance(truth, 0.25) > 0.25 + 0.5       # the body clear by the estimator's margin
     rec = np.load(tmp_path / "log.sensed.npz")
     assert len(rec["box_update"]) > 0 and s["sensing"]["max_boxes"] >= 1
+
+
+@pytest.mark.slow
+def test_a_sensed_flight_in_lockstep_is_the_same_flight_each_time(tmp_path):
+    """Lockstep with a depth camera and the estimator's errors: two runs of one flight write the
+    same per-tick log and the same on-board map record, byte for byte (the frames reach the map
+    in the same ticks; nothing on the wall clock steers the flight)."""
+    logs = []
+    for run in ("a", "b"):
+        log = tmp_path / f"{run}.csv"
+        r = subprocess.run([sys.executable, "-m", "offboard", "fly", "--scenario", "forest", "--sense", "depth",
+                            "--estimator", "px4_sih", "--t-max", "12", "--quiet", "--log", str(log)],
+                           capture_output=True, text=True, timeout=300, cwd=REPO)
+        assert "Traceback" not in r.stderr, r.stderr[-2000:]
+        logs.append(log)
+    a, b = (p.read_bytes() for p in logs)
+    assert len(a.splitlines()) > 500 and a == b
+    ra, rb = (np.load(p.with_suffix(".sensed.npz")) for p in logs)
+    assert len(ra["t"]) > 50 and sorted(ra.files) == sorted(rb.files)
+    for k in ra.files:
+        assert np.array_equal(ra[k], rb[k]), k
