@@ -362,7 +362,8 @@ def _foreign_private_reads(p: Path) -> list[str]:
     another object (another module's internals, argparse's)."""
     tree = ast.parse(p.read_text())
     own = {n.name for n in ast.walk(tree) if isinstance(n, ast.ClassDef)} | {"self", "cls"}
-    return [f"{_ids(p)}:{n.lineno} {ast.unparse(n)}" for n in ast.walk(tree)
+    name = _ids(p) if p.is_relative_to(REPO) else p.name
+    return [f"{name}:{n.lineno} {ast.unparse(n)}" for n in ast.walk(tree)
             if isinstance(n, ast.Attribute) and n.attr.startswith("_") and not n.attr.startswith("__")
             and not (isinstance(n.value, ast.Name) and n.value.id in own)]
 
