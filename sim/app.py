@@ -325,9 +325,12 @@ class Simulator:
                 lk.flush_out(now)
             if self.cfg.lockstep:
                 # no HEARTBEAT for 1 s of wall time (the clock stands still, or runs slower than
-                # real time): one more, so clients can discover and keep the vehicle
+                # real time): one more, so clients can discover and keep the vehicle. While a
+                # client drives the clock it is the last one again: what a HEARTBEAT shows then
+                # changes on simulated time only, and a lockstep flight is the same flight on a
+                # slow machine (a new mode shown early by this one moved a flight's start a tick)
                 if now - tel.last_hb_wall >= 1.0:
-                    tel.send_heartbeat()
+                    tel.send_heartbeat(repeat=now - self.lockstep.last_advance_wall < 1.0)
                 timeout = max(0.0, tel.last_hb_wall + 1.0 - time.monotonic())
             else:
                 n = 0

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import heapq
 import math
+import time
 from typing import Callable
 
 from sim.setpoints import SetpointStats, decode
@@ -32,6 +33,7 @@ class Lockstep:
         self.pending: list = []                  # lockstep fault delay: (t_active, n, setpoint)
         self.last_reject_note = -1e9
         self.step_end = None                     # (link, t) of the advance under way
+        self.last_advance_wall = -1e9            # wall time the last advance ended
 
     def apply_due(self) -> None:
         """Setpoints whose simulated-time delay has run out take effect (before a step)."""
@@ -81,5 +83,6 @@ class Lockstep:
                 self.telemetry.send_stream(link_name, name)
         finally:
             self.step_end = None
+            self.last_advance_wall = time.monotonic()
             for lk in self.links.values():
                 lk.release()

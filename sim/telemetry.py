@@ -210,6 +210,7 @@ class Streams:
                 sch.disable("DISTANCE_SENSOR")
         self.next_hb = 0.0                       # simulated time of the next 1 Hz HEARTBEAT
         self.last_hb_wall = -1e9                 # wall time of the last one (lockstep keeps 1 Hz of it)
+        self._last_hb = None
 
     def has(self, name: str) -> bool:
         """Whether this vehicle has the stream (a request for one it lacks is UNSUPPORTED)."""
@@ -220,9 +221,12 @@ class Streams:
     def heartbeat(self) -> object:
         return heartbeat(self.mav_type, self.commander)
 
-    def send_heartbeat(self) -> None:
+    def send_heartbeat(self, repeat: bool = False) -> None:
+        """The HEARTBEAT now; `repeat`: the last one again (a lockstep keep-alive that tells a
+        client nothing new: what it shows changes only on simulated time)."""
         self.last_hb_wall = time.monotonic()
-        hb = self.heartbeat()
+        hb = self._last_hb if repeat and self._last_hb is not None else self.heartbeat()
+        self._last_hb = hb
         for link in self.links.values():
             link.send(hb)
 
