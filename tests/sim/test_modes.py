@@ -132,3 +132,39 @@ def test_hold_after_offboard_holds_where_entered_not_at_the_airborne_start(start
         worst = max(worst, float(np.linalg.norm(pos() - p_hold)))
     assert px4.mode_name(c.fresh("HEARTBEAT", 3).custom_mode) == "AUTO.LOITER"
     assert worst < 1.5 and np.linalg.norm(pos() - p_hold) < 0.5, (p_hold, pos(), worst)
+
+
+def test_a_lockstep_keep_alive_heartbeat_shows_nothing_new_while_a_client_drives_the_clock(start_sim,
+                                                                                             client_factory):
+    """Lockstep slower than real time: the 1 s-of-wall-time keep-alive HEARTBEAT repeats the last
+    one. A mode the client asked for shows first in the HEARTBEAT of the next whole simulated
+    second (as PX4 in lockstep sends it), not whenever the wall clock says: else the same flight
+    on a slower machine sees OFFBOARD some ticks earlier and is another flight."""
+    from lockstep import Lockstep
+    port = free_udp_port()
+    c = client_factory(f"udpin:127.0.0.1:{port}")
+    start_sim("--lockstep", "--airborne", "--start", "0", "0", "5", api_port=port)
+    c.wait_heartbeat()
+    ls = Lockstep(c)
+    ls.hold(1.5, thrust=0.49)
+    assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 0]
+    seen = []                                  # (mode, simulated ms of the next position after it)
+    pending, t_ms = [], ls.t_ms
+    end = time.monotonic() + 30.0
+    while t_ms < 2400 and time.monotonic() < end:
+        t_ms += 20
+        c.setpoint(thrust=0.49, time_boot_ms=t_ms)
+        pace = time.monotonic() + 0.15         # 20 ms of simulated time per 150 ms of wall time
+        while time.monotonic() < pace:
+            m = c.m.recv_match(blocking=True, timeout=0.05)
+            if m is None or m.get_srcSystem() != 1:
+                continue
+            if m.get_type() == "HEARTBEAT":
+                pending.append(px4.mode_name(m.custom_mode))
+            elif m.get_type() == "LOCAL_POSITION_NED":
+                seen += [(mode, m.time_boot_ms) for mode in pending]
+                pending = []
+    first = next(i for i, (mode, _) in enumerate(seen) if mode == "OFFBOARD")
+    assert seen[first][1] >= 2000, seen                    # shown at the next whole second ...
+    assert len(seen[:first]) >= 2, seen                    # ... after keep-alives that showed the old mode
+    assert all(mode == "AUTO.LOITER" for mode, _ in seen[:first]), seen
