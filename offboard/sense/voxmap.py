@@ -32,6 +32,17 @@ def _value(score, t_seen, idx, t):
 
 
 @njit(**_OPT)
+def _miss(score, t_seen, idx, t):
+    """One miss on voxel idx: its decayed score less MISS (at 0 it is empty)."""
+    v = _value(score, t_seen, idx, t) - MISS
+    if v <= 0.0:
+        score[idx] = 0.0
+    else:
+        score[idx] = v
+        t_seen[idx] = t
+
+
+@njit(**_OPT)
 def _insert(score, t_seen, stamp, call, o, shape, h, pts, t):
     outside = 0
     for n in range(pts.shape[0]):
@@ -76,12 +87,7 @@ def _carve(score, t_seen, t_free, stamp, call, o, shape, h, origin, ends, t, sto
             stamp[idx] = call
             t_free[idx] = t
             if score[idx] > 0.0:
-                v = _value(score, t_seen, idx, t) - MISS
-                if v <= 0.0:
-                    score[idx] = 0.0
-                else:
-                    score[idx] = v
-                    t_seen[idx] = t
+                _miss(score, t_seen, idx, t)
 
 
 @njit(**_OPT)
@@ -129,12 +135,7 @@ def _see_through(score, t_seen, stamp, call, o, shape, h, keys, origin, R_sensor
         if stamp[idx] == call or score[idx] <= 0.0:
             continue
         stamp[idx] = call
-        val = _value(score, t_seen, idx, t) - MISS
-        if val <= 0.0:
-            score[idx] = 0.0
-        else:
-            score[idx] = val
-            t_seen[idx] = t
+        _miss(score, t_seen, idx, t)
         n_miss += 1
     return n_miss
 

@@ -176,6 +176,16 @@ def companion(*args) -> Proc:
     return Proc([PY, "-m", "offboard", *args])
 
 
+def daemon_client(addr, *args) -> dict:
+    """One daemon client command (`goto X Y Z`, `status`, ...) against the control socket: its JSON reply."""
+    c = companion(*args, "--control", addr)
+    try:
+        c.wait(15)
+    finally:
+        c.kill()
+    return json.loads(c.out[-1])
+
+
 def assert_setpoints_clean(summary: dict, vehicle_file: Path) -> None:
     """Every setpoint the simulator received: finite, in range (the simulator's own counts)."""
     from offboard.config import load_vehicle

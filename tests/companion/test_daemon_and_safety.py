@@ -1,6 +1,5 @@
 """Daemon goals and re-goals, killing the companion mid-flight, a pilot taking over."""
 import csv
-import json
 import signal
 import time
 
@@ -9,7 +8,7 @@ import pytest
 
 from offboard.summary import FlightSummary
 
-from harness import CONFIGS, Gcs, Sim, assert_setpoints_clean, companion
+from harness import CONFIGS, Gcs, Sim, assert_setpoints_clean, companion, daemon_client as client
 
 SIH = CONFIGS / "vehicles" / "px4_sih_quadx.yaml"
 FOREST_MAP = CONFIGS / "maps" / "forest.yaml"
@@ -20,15 +19,6 @@ def start_daemon(sim, *extra):
                   "--start", -20, -20, 1, "--control", "tcp://127.0.0.1:0", *extra)
     ready = d.wait_line(lambda x: x.get("event") == "ready", 20)
     return d, ready["control"]
-
-
-def client(addr, *args) -> dict:
-    c = companion(*args, "--control", addr)
-    try:
-        c.wait(15)
-    finally:
-        c.kill()
-    return json.loads(c.out[-1])
 
 
 def wait_status(addr, pred, timeout_s):

@@ -2,7 +2,7 @@
 just above the ground climbs to its take-off point before it flies (runner LOW_START_M)."""
 import json
 
-from harness import CONFIGS, Sim, companion, truth_clearance
+from harness import CONFIGS, Sim, companion, daemon_client, truth_clearance
 
 FOREST_MAP = CONFIGS / "maps" / "forest.yaml"
 SIH = CONFIGS / "vehicles" / "px4_sih_quadx.yaml"
@@ -18,15 +18,6 @@ def _events(proc) -> list[dict]:
     return out
 
 
-def _client(addr, *args) -> dict:
-    c = companion(*args, "--control", addr)
-    try:
-        c.wait(15)
-    finally:
-        c.kill()
-    return json.loads(c.out[-1])
-
-
 def test_a_daemon_goto_found_hovering_near_the_ground_climbs_first(tmp_path):
     # armed, hovering 0.3 m up: the daemon's first goto judges that height on the map's ground.
     # It once had no ground before its first margin fit, judged every armed vehicle airborne and
@@ -36,7 +27,7 @@ def test_a_daemon_goto_found_hovering_near_the_ground_climbs_first(tmp_path):
                   "--start", -20, -20, 1, "--control", "tcp://127.0.0.1:0")
     try:
         addr = d.wait_line(lambda x: x.get("event") == "ready", 20)["control"]
-        assert _client(addr, "goto", -18, -20, 3)["ok"]
+        assert daemon_client(addr, "goto", -18, -20, 3)["ok"]
         d.wait_line(lambda x: x.get("event") == "reached", 90)       # the daemon then holds there
     finally:
         d.kill()
