@@ -23,6 +23,8 @@ GOALS = {  # key: (limit, "<=" | ">="), the issue's goals on a 2-core machine
     "boxes_ratio_100k_vs_100": (1.2, "<="), "map_ratio_100k_vs_100": (1.2, "<="),
     "route_city_plan_s": (2.0, "<="),
     "sensor_depth_frame_ms": (10.0, "<="), "sensor_depth_frame_ms_p99": (10.0, "<="),
+    **{k: (10.0, "<=") for k in ("sense_map_update_ms", "sense_map_update_ms_p99", "sense_to_setpoint_ms",
+                                 "sense_to_setpoint_ms_p99")},   # within the 100 Hz control period
     **{f"env_{n}_rate_saturated_ticks": (0, "<=") for n in ("double_pillar", "wall_gap", "wall_square",
                                                             "ceiling_room", "headon_trunk")},
 }
@@ -196,6 +198,11 @@ ROWS = [
                               ("time to goal", "time_to_goal_s", "s"))],
     ("Sensor: 160 x 120 depth frame ray-cast, 1,000-obstacle world", "sensor_depth_frame_ms", "ms"),
     ("Sensor: 72-bin planar scan, same world", "sensor_planar_frame_ms", "ms"),
+    ("Companion: map update per depth frame, same world (carve, insert, objects' fit)", "sense_map_update_ms", "ms"),
+    ("... of which the objects' fit", "sense_fit_ms", "ms"),
+    ("... objects the law sees (median)", "sense_boxes_median", "objects"),
+    ("Companion, real time, depth camera, no map: frame read to setpoint sent", "sense_to_setpoint_ms", "ms"),
+    ("... the map update in that flight", "sense_update_in_flight_ms", "ms"),
     ("Companion peak RSS", "memory_peak_mb", "MB"),
     ("Companion RSS growth over the flight", "memory_growth_pct", "%"),
     ("... extrapolated to a 10-minute flight", "memory_growth_pct_10min_extrapolated", "%"),

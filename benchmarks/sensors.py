@@ -31,7 +31,7 @@ def bench_map_update() -> dict:
 
     import numpy as np
 
-    from offboard.sense import objects, points
+    from offboard.sense import fitkern, objects, points
     from offboard.sense.voxmap import VoxelMap
     from offboard.sense.wire import DepthFrame
     with tempfile.TemporaryDirectory() as d:
@@ -45,6 +45,7 @@ def bench_map_update() -> dict:
                              float(z["min_m"]), float(z["max_m"]), img) for k, img in enumerate(z["depth_mm"])]
         P = z["p_ned"]
     VoxelMap.warm_up()
+    fitkern.warm_up()
     vm, R, ms, fit_ms, boxes = VoxelMap(0.2), np.eye(3), [], [], []
     for f, p in zip(frames, P):
         t0 = time.perf_counter()
@@ -60,7 +61,7 @@ def bench_map_update() -> dict:
         boxes.append(len(b))
     a, b = np.array(ms[2:]), np.array(fit_ms[2:])
     return {"sense_map_update_ms": round(float(np.median(a)), 3), "sense_map_update_ms_p99": round(float(np.percentile(a, 99)), 3),
-            "sense_fit_ms": round(float(np.median(b)), 3), "sense_boxes_median": int(np.median(boxes))}
+            "sense_fit_ms": round(float(np.median(b)), 3), "sense_fit_ms_p99": round(float(np.percentile(b, 99)), 3), "sense_boxes_median": int(np.median(boxes))}
 
 
 def bench_sense_to_setpoint(t_max_s: float = 40.0) -> dict:

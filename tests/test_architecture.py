@@ -56,7 +56,8 @@ BASELINES_ALLOWED = {"numpy", "scipy", "qpsolvers", "casadi", "math", "dataclass
 METRICS_ALLOWED = {"numpy", "math", "__future__", "offboard.metrics"}
 SUMMARY_ALLOWED = STDLIB | {"offboard.atomic", "offboard.outcome", "offboard.summary"}
 ROUTE_ALLOWED = {"numpy", "numba", "math", "dataclasses", "typing", "__future__", "offboard.route",
-                 "offboard.geometry", "offboard.registry"}
+                 "offboard.geometry", "offboard.registry",
+                 "offboard.control.clearance"}   # the law's clearance of the obstacle set passed in (pure)
 
 
 def imports_of(path: Path, package: str | None = None) -> set[str]:

@@ -297,13 +297,18 @@ class SpatialIndex:
             self.s_starts, self.s_items = np.zeros(1, np.int64), np.zeros(0, np.int64)
             self.sph_rest = np.arange(n, dtype=np.int64)
 
+    @property
+    def args(self) -> tuple:
+        """The arrays `query_index` takes after (p, surface_range)."""
+        return (self.cyl_point, self.cyl_axis, self.cyl_radius,
+                self.g_u, self.g_lo, self.g_inv_h, self.g_n, self.g_pad, self.g_cell_off,
+                self.g_item_off, self.g_starts, self.g_items, self.cyl_rest,
+                self.sph_center, self.sph_radius, self.s_lo, self.s_inv_h, self.s_n,
+                self.s_pad, self.s_starts, self.s_items, self.sph_rest)
+
     def query(self, p_ned, surface_range: float):
         p = np.asarray(p_ned, float).reshape(3)
-        return query_index(p, float(surface_range), self.cyl_point, self.cyl_axis, self.cyl_radius,
-                           self.g_u, self.g_lo, self.g_inv_h, self.g_n, self.g_pad, self.g_cell_off,
-                           self.g_item_off, self.g_starts, self.g_items, self.cyl_rest,
-                           self.sph_center, self.sph_radius, self.s_lo, self.s_inv_h, self.s_n,
-                           self.s_pad, self.s_starts, self.s_items, self.sph_rest)
+        return query_index(p, float(surface_range), *self.args)
 
     def stats(self) -> dict:
         return {"cylinder_grids": self.n_cyl_groups, "cylinders_brute_force": int(len(self.cyl_rest)),
@@ -383,9 +388,14 @@ class PrimIndex:
                          np.zeros(0, np.int64))
             self.rest = np.arange(n, dtype=np.int64)
 
+    @property
+    def args(self) -> tuple:
+        """The arrays `query_prims` takes after (p, surface_range)."""
+        return (*self.arrays, *self.grid, self.rest)
+
     def query(self, p_ned, surface_range: float):
         p = np.asarray(p_ned, float).reshape(3)
-        return query_prims(p, float(surface_range), *self.arrays, *self.grid, self.rest)
+        return query_prims(p, float(surface_range), *self.args)
 
     def brute_force(self, p_ned, surface_range: float):
         p = np.asarray(p_ned, float).reshape(3)

@@ -19,6 +19,7 @@ from ..control import (
     ObstacleSet,
     RateCommand,
     blend,
+    clearance,
     heading_rates,
     observe,
     rate_command,
@@ -88,6 +89,7 @@ class Controller:
         self.yaw_rate_max_radps: float | None = None   # None: the gains' (a camera flight sets its own)
         self.heading_hold = gains.k_yaw > 0.0 and abs(abs(float(vehicle.thrust_axis_frd[2])) - 1.0) < 1e-9
         warm_up(self.params, self.obstacles)      # compile before any loop is timed
+        clearance.warm_up(self.obstacles)         # the route's and the margin checks' queries
 
     @property
     def f_hat_ned(self) -> np.ndarray:

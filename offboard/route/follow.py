@@ -26,6 +26,7 @@ import math
 
 import numpy as np
 
+from ..control import clearance
 from .planner import Route, law_clearance, segment_law_clear
 from .search import segment_clear
 
@@ -59,7 +60,7 @@ class RouteFollower:
                 pts.append(a + t * (b - a))
                 sig.append(sig[-1] + L_seg / n)
         self.pts, self.sigma = np.array(pts), np.array(sig)
-        self.clear = np.array([law_clearance(obs, q, 5.0) for q in self.pts])
+        self.clear = clearance.at_points(obs, self.pts, 5.0)
         self.los_clear_m = min(0.3, 0.8 * route.min_clear_m) if los_clear_m is None else float(los_clear_m)
         self.i_p = 0                   # nearest sample (monotone)
         self.i_g = 0                   # subgoal sample (monotone)
@@ -82,7 +83,7 @@ class RouteFollower:
         """Whether the route within ahead_m of the vehicle's place on it enters the law's grown
         surfaces as they are now (obstacles sensed since the route was planned)."""
         j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + ahead_m, side="right"))
-        return any(law_clearance(self.obs, q, 1.0) < 0.0 for q in self.pts[self.i_p:j])
+        return bool(np.any(clearance.at_points(self.obs, self.pts[self.i_p:j], 1.0) < 0.0))
 
     @property
     def done(self) -> bool:

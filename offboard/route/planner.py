@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..control import clearance
 from .grid import BLOCKED, NEAR, VoxelGrid, build_grid, grid_extent, mark_ball
 from .search import TIE, astar, segment_clear
 
@@ -65,14 +66,8 @@ class Route:
 
 def law_clearance(obs, p_ned, reach: float) -> float:
     """The law's surface distance from p to the nearest grown surface (the ground included),
-    inf beyond `reach`."""
-    _, _, c_cyl, c_sph = obs.nearby(p_ned, reach)
-    best = min([math.inf, *c_cyl.tolist(), *c_sph.tolist()])
-    if len(obs.pr_kind):
-        _, c_pr = obs.nearby_prims(p_ned, reach)
-        if len(c_pr):
-            best = min(best, float(c_pr.min()))
-    return best
+    inf beyond `reach` (compiled: control/clearance.py)."""
+    return clearance.at(obs, p_ned, reach)
 
 
 def segment_law_clearance(obs, a, b, step: float, reach: float = 2.0) -> float:
@@ -81,19 +76,7 @@ def segment_law_clearance(obs, a, b, step: float, reach: float = 2.0) -> float:
     that is more than `step` (best: the smallest so far; a distance changes by at most its length
     along the segment, the half is a factor 2 of room for the law's smoothed surfaces): nothing
     skipped can be below best. Far fewer samples along an open segment."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    L = float(np.linalg.norm(b - a))
-    if L <= 0.0:
-        return law_clearance(obs, a, reach)
-    u, s, best = (b - a) / L, 0.0, math.inf
-    while True:
-        c = law_clearance(obs, a + min(s, L) * u, reach)
-        best = min(best, c)
-        if s >= L:
-            return best
-        lo = min(c, reach)                                   # inf: nothing within reach
-        ref = best if math.isfinite(best) else 0.5 * reach
-        s += max(step, 0.5 * (lo - ref))
+    return clearance.segment_clearance(obs, a, b, step, reach)
 
 
 def segment_law_clear(obs, a, b, step: float, need: float, reach: float = 2.0) -> bool:
@@ -101,19 +84,7 @@ def segment_law_clear(obs, a, b, step: float, need: float, reach: float = 2.0) -
     next is max(step, (c - need) / 2) further on (a distance changes by at most its length along
     the segment; the half is a factor 2 of room for the law's smoothed surfaces). The same answer
     as sampling every `step`, with far fewer samples along a long open segment."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    L = float(np.linalg.norm(b - a))
-    if L <= 0.0:
-        return law_clearance(obs, a, reach) >= need
-    u, s = (b - a) / L, 0.0
-    while True:
-        reach = max(reach, need + 2 * step)
-        c = law_clearance(obs, a + min(s, L) * u, reach)
-        if c < need:
-            return False
-        if s >= L:
-            return True
-        s += max(step, 0.5 * ((c if math.isfinite(c) else reach) - need))   # inf: nothing within reach
+    return clearance.segment_clear(obs, a, b, step, need, reach)
 
 
 def _free_voxel_near(grid: VoxelGrid, p, max_r: int = 3):
@@ -138,7 +109,7 @@ def _shortcut(grid: VoxelGrid, obs, pts: np.ndarray, P: RouteParams) -> np.ndarr
     a grown surface than the grid path it replaces came, up to comfort_m: the clearance the
     search preferred is kept."""
     reach = P.comfort_m + 1.0
-    c_pts = np.array([law_clearance(obs, q, reach) for q in pts])
+    c_pts = clearance.at_points(obs, pts, reach)
     idx = np.clip(np.rint((pts - grid.origin_ned) / grid.h).astype(np.int64), 0, np.array(grid.shape) - 1)
     near = grid.occ[idx[:, 0], idx[:, 1], idx[:, 2]] == NEAR
     out = [pts[0]]

@@ -16,22 +16,23 @@ first versions flew one box per column: 146-288 rate-saturated ticks in the Quic
          centres horizontally and covering them vertically, taken down to the ground when its
          lowest voxel is within GROUND_JOIN_M of it.
 A planar sensor sees one height: `extrude=True` makes every component a column from the ground
-to the band's top (the usual 2.5-D reading of a horizontal scan). Pure numpy + scipy.ndimage.
+to the band's top (the usual 2.5-D reading of a horizontal scan). numpy; the slabs'
+components, the rectangles' principal axes and splits and the outlines' circles are compiled
+(fitkern.py).
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from scipy import ndimage
 
 from .. import geometry as geo
+from . import fitkern
 
 SLAB_VOX = 3            # voxels per slab (0.6 m at 0.2 m)
 MIN_FILL = 0.45         # a component filling less of its rectangle is split along its long axis
 MAX_SPLIT_DEPTH = 3
 GROUND_JOIN_M = 1.0     # a box whose lowest voxel is this close to the ground reaches it
-EIGHT = np.ones((3, 3), bool)
 ROUND_MIN_CELLS = 5     # a footprint of fewer cells stays a box (too few to tell a circle)
 ROUND_R_MAX = 1.0       # m: round objects wider than this stay boxes
 ROUND_RMS = 0.5         # voxels: the outline centres' rms distance from the fitted circle, at most
@@ -42,32 +43,6 @@ SHRINK_FLOOR = 0.25     # horizontally the box runs through its outer voxels' ce
 #                         a one-voxel object keeps half extents of h/4
 
 
-def _rectangles(cells: np.ndarray, h: float, depth: int = 0) -> list:
-    """(centre_ne (2,), axis u (2,), half (2,), cells) per rectangle covering the cells (M, 2) int."""
-    xy = (cells + 0.5) * h
-    c0 = xy.mean(axis=0)
-    if len(cells) >= 3:
-        w, v = np.linalg.eigh(np.cov((xy - c0).T) + 1e-12 * np.eye(2))
-        u = v[:, 1]
-    else:
-        u = np.array([1.0, 0.0])
-    if u[0] < 0 or (u[0] == 0 and u[1] < 0):     # a fixed sign: the same cells give the same box
-        u = -u
-    wv = np.array([-u[1], u[0]])
-    pu, pw = (xy - c0) @ u, (xy - c0) @ wv
-    pad_u = 0.5 * h * (abs(u[0]) + abs(u[1]))     # a cell's square projected on each axis
-    pad_w = 0.5 * h * (abs(wv[0]) + abs(wv[1]))
-    lo_u, hi_u, lo_w, hi_w = pu.min() - pad_u, pu.max() + pad_u, pw.min() - pad_w, pw.max() + pad_w
-    area = (hi_u - lo_u) * (hi_w - lo_w)
-    if depth < MAX_SPLIT_DEPTH and len(cells) > 6 and len(cells) * h * h < MIN_FILL * area:
-        cut = np.median(pu)
-        a, b = cells[pu <= cut], cells[pu > cut]
-        if len(a) and len(b):
-            return _rectangles(a, h, depth + 1) + _rectangles(b, h, depth + 1)
-    centre = c0 + u * 0.5 * (lo_u + hi_u) + wv * 0.5 * (lo_w + hi_w)
-    return [(centre, u, np.array([0.5 * (hi_u - lo_u), 0.5 * (hi_w - lo_w)]), cells)]
-
-
 def _same_footprint(a, b, h: float) -> bool:
     (an, ae), (bn, be) = a[0], b[0]
     if (an - bn) ** 2 + (ae - be) ** 2 > h * h or abs(a[2][0] - b[2][0]) > h or abs(a[2][1] - b[2][1]) > h:
@@ -75,25 +50,24 @@ def _same_footprint(a, b, h: float) -> bool:
     return abs(a[1][0] * b[1][0] + a[1][1] * b[1][1]) >= 0.9
 
 
-def _slab_rectangles(occ2: np.ndarray, ij0: np.ndarray, h: float) -> list:
-    """Rectangles of one slab's occupied (north, east) cells (occ2, offset by ij0): a component's
-    axis-aligned box when it fills at least MIN_FILL of it (trunks, walls along an axis), else the
-    principal-axes fit with splits (a diagonal or L-shaped wall)."""
-    lab, n = ndimage.label(occ2, structure=EIGHT)
-    if n == 0:
-        return []
-    counts = np.bincount(lab.ravel(), minlength=n + 1)
+def _slab_rectangles(sub: np.ndarray, ij0: np.ndarray, h: float) -> list:
+    """Rectangles of one slab's footprint (sub (ni, nj, nz) bool, its (north, east) cells offset
+    by ij0), each (centre, axis u, half, cells or None, (highest layer, lowest layer) of its
+    component): a component's axis-aligned box when it fills at least MIN_FILL of it (trunks,
+    walls along an axis), else the principal-axes fit with splits (a diagonal or L-shaped wall)."""
+    comp, cells, off = fitkern.slab_components(np.ascontiguousarray(sub))
     out = []
-    for c, sl in enumerate(ndimage.find_objects(lab), start=1):
-        (i0, i1), (j0, j1) = (sl[0].start, sl[0].stop), (sl[1].start, sl[1].stop)
-        cells = np.argwhere(lab[sl] == c) + np.array([i0, j0]) + ij0
-        if counts[c] >= MIN_FILL * (i1 - i0) * (j1 - j0) or counts[c] <= 6:
+    for c in range(len(comp)):
+        i0, i1, j0, j1, count, top, bot = (int(v) for v in comp[c])
+        cc = cells[off[c]:off[c + 1]] + ij0
+        if count >= MIN_FILL * (i1 - i0) * (j1 - j0) or count <= 6:
             n0, e0 = (i0 + int(ij0[0])) * h, (j0 + int(ij0[1])) * h
             n1, e1 = (i1 + int(ij0[0])) * h, (j1 + int(ij0[1])) * h
-            out.append(((0.5 * (n0 + n1), 0.5 * (e0 + e1)), (1.0, 0.0), (0.5 * (n1 - n0), 0.5 * (e1 - e0)), cells, (c, sl)))
+            out.append(((0.5 * (n0 + n1), 0.5 * (e0 + e1)), (1.0, 0.0), (0.5 * (n1 - n0), 0.5 * (e1 - e0)), cc, (top, bot)))
         else:
-            out += [r[:3] + (None, (c, sl)) for r in _rectangles(cells, h)]
-    return out, lab
+            rows = fitkern.rectangles(cc, h, MIN_FILL, MAX_SPLIT_DEPTH)
+            out += [(r[0:2], r[2:4], r[4:6], None, (top, bot)) for r in rows]
+    return out
 
 
 def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: bool = False,
@@ -112,36 +86,20 @@ def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: 
     stacks: list = []            # [rect, k_top, k_bot, extra cells or None, open]
     open_prev: list = []
     for s0 in range(0, nk, step):     # NED: the first slab is the highest
-        sub = occ3[:, :, s0:s0 + step]
-        occ2 = sub.any(axis=2)
-        got = _slab_rectangles(occ2, k0[:2], h)
         cur = []
-        if got:
-            rects, lab = got
-            # each component's highest and lowest occupied voxel in this slab (per cell: the first
-            # and last occupied layer; per component: their min and max)
-            nz = sub.shape[2]
-            k_first = np.where(occ2, np.argmax(sub, axis=2), nz)
-            k_last = np.where(occ2, nz - 1 - np.argmax(sub[:, :, ::-1], axis=2), -1)
-            nl = int(lab.max())
-            on = lab > 0                                   # over the occupied cells only
-            tops, bots = np.full(nl, nz, np.int64), np.full(nl, -1, np.int64)
-            np.minimum.at(tops, lab[on] - 1, k_first[on])
-            np.maximum.at(bots, lab[on] - 1, k_last[on])
-            for rect in rects:
-                c = rect[4][0]
-                kt, kb = int(k0[2] + s0 + tops[c - 1]), int(k0[2] + s0 + bots[c - 1])
-                st = next((x for x in open_prev if x[4] and _same_footprint(x[0], rect, h)), None)
-                if st is not None:
-                    st[4] = False                      # one rectangle per stack per slab
-                    st[1], st[2] = min(st[1], kt), max(st[2], kb)
-                    st[0] = _union(st[0], rect)
-                    st[3] = None if st[3] is None or rect[3] is None else st[3] + [rect[3]]
-                    cur.append(st)
-                else:
-                    st = [rect, kt, kb, None if rect[3] is None else [rect[3]], False]
-                    stacks.append(st)
-                    cur.append(st)
+        for rect in _slab_rectangles(occ3[:, :, s0:s0 + step], k0[:2], h):
+            kt, kb = int(k0[2] + s0 + rect[4][0]), int(k0[2] + s0 + rect[4][1])
+            st = next((x for x in open_prev if x[4] and _same_footprint(x[0], rect, h)), None)
+            if st is not None:
+                st[4] = False                      # one rectangle per stack per slab
+                st[1], st[2] = min(st[1], kt), max(st[2], kb)
+                st[0] = _union(st[0], rect)
+                st[3] = None if st[3] is None or rect[3] is None else st[3] + [rect[3]]
+                cur.append(st)
+            else:
+                st = [rect, kt, kb, None if rect[3] is None else [rect[3]], False]
+                stacks.append(st)
+                cur.append(st)
         for st in cur:
             st[4] = True
         open_prev = cur
@@ -180,35 +138,16 @@ def _rounded(cells: list, h: float, box_centre: np.ndarray, box_half: np.ndarray
     xy = np.concatenate(cells) if len(cells) > 1 else cells[0]
     if len(xy) < ROUND_MIN_CELLS or min(box_half[0], box_half[1]) > ROUND_R_MAX + 0.5 * h:
         return box
-    lo = xy.min(axis=0) - 1
-    g = np.zeros(tuple(xy.max(axis=0) - lo + 2), bool)
-    g[xy[:, 0] - lo[0], xy[:, 1] - lo[1]] = True
-    rim = g.copy()                                             # the outline: a 4-neighbour is empty
-    rim[1:-1, 1:-1] &= ~(g[:-2, 1:-1] & g[2:, 1:-1] & g[1:-1, :-2] & g[1:-1, 2:])
-    pts = (np.argwhere(rim) + lo + 0.5) * h
-    if len(pts) < ROUND_MIN_CELLS:
+    m, cn, ce, r_fit, rms_disc, rms_box, r_cover = fitkern.outline_circle(
+        np.ascontiguousarray(xy, np.int64), h, float(box_centre[0]), float(box_centre[1]),
+        float(box_half[0]), float(box_half[1]))
+    if m < ROUND_MIN_CELLS or not r_fit > 0.0:                 # too few, collinear or no real circle
         return box
-    c0 = pts.mean(axis=0)
-    q = pts - c0
-    M = np.column_stack([2.0 * q, np.ones(len(q))])
-    try:                                                       # the normal equations (3 x 3)
-        sol = np.linalg.solve(M.T @ M, M.T @ (q * q).sum(axis=1))
-    except np.linalg.LinAlgError:                              # collinear: a wall, not a disc
-        return box
-    r_fit2 = sol[2] + sol[0] ** 2 + sol[1] ** 2
-    if not r_fit2 > 0.0:
-        return box
-    r_fit = math.sqrt(r_fit2)
-    d = np.hypot(q[:, 0] - sol[0], q[:, 1] - sol[1])
-    rms_disc = math.sqrt(float(np.mean((d - r_fit) ** 2)))
-    x = np.abs(pts - box_centre)
-    rms_box = math.sqrt(float(np.mean(np.min(np.abs(box_half - x), axis=1) ** 2)))
-    r_cover = float(d.max())
     if (r_fit > ROUND_R_MAX or rms_disc > ROUND_RMS * h or rms_box < ROUND_BOX_RATIO * rms_disc
             or r_cover > math.hypot(box_half[0], box_half[1])):
         return box
     radius = max(min(r_cover, r_fit + ROUND_PAD * h), SHRINK_FLOOR * h)
-    return c0 + sol[:2], np.zeros(2), radius
+    return np.array([cn, ce]), np.zeros(2), radius
 
 
 def _union(a, b):

@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from .. import geometry as geo
-from . import objects, points as pts
+from . import fitkern, objects, points as pts
 from .voxmap import VoxelMap
 
 GROUND_BAND_M = 0.25     # returns this close to the known ground are the ground (the map has it already)
@@ -24,6 +24,7 @@ class OnboardMap:
         self.stream, self.base = stream, base_map
         self.vox = VoxelMap(voxel_m)
         VoxelMap.warm_up()
+        fitkern.warm_up()
         self.poses = pts.PoseHistory()
         self.host_clock = bool(host_clock)     # captures stamped on this computer's monotonic clock
         self.radius_m, self.every_s = radius_m, every_s

@@ -10,7 +10,8 @@ Voxel (i, j, k) spans [i h, (i + 1) h) x ... in NED: keys are global, the grid i
 `size_m` about the vehicle that rolls when it moves (`recentre`): what leaves the window is
 forgotten, what falls outside it is dropped and counted (`outside`). A dense grid, not a hash:
 a depth frame's 4,800 carving rays and 19,200 returns cost ~1-3 ms in the compiled loops, where
-the dict this replaced took ~45 ms a frame (over the 10 ms control period).
+the dict this replaced took ~45 ms a frame (over the 10 ms control period). The grid is a ring in
+each axis (`_slot`): rolling clears only the slabs that enter (a copy of the 33 MB cost 10-25 ms).
 Unseen space is not free: see docs/SENSING.md for how the flight treats it.
 """
 from __future__ import annotations
@@ -43,7 +44,21 @@ def _miss(score, t_seen, idx, t):
 
 
 @njit(**_OPT)
-def _insert(score, t_seen, stamp, call, o, shape, h, pts, t):
+def _wrap(i, r, n):
+    a = i + r
+    return a - n if a >= n else a
+
+
+@njit(**_OPT)
+def _slot(i, j, k, r, shape):
+    """Where the window's voxel (i, j, k) is stored: the grid is a ring in each axis (r: the
+    window's first key modulo the shape, `VoxelMap.r`), so rolling the window moves no voxel
+    (`_clear_entering`). 0 <= i, j, k < shape."""
+    return (_wrap(i, r[0], shape[0]) * shape[1] + _wrap(j, r[1], shape[1])) * shape[2] + _wrap(k, r[2], shape[2])
+
+
+@njit(**_OPT)
+def _insert(score, t_seen, stamp, call, o, r, shape, h, pts, t):
     outside = 0
     for n in range(pts.shape[0]):
         i = int(math.floor(pts[n, 0] / h)) - o[0]
@@ -52,7 +67,7 @@ def _insert(score, t_seen, stamp, call, o, shape, h, pts, t):
         if i < 0 or j < 0 or k < 0 or i >= shape[0] or j >= shape[1] or k >= shape[2]:
             outside += 1
             continue
-        idx = (i * shape[1] + j) * shape[2] + k
+        idx = _slot(i, j, k, r, shape)
         if stamp[idx] == call:
             continue
         stamp[idx] = call
@@ -62,7 +77,7 @@ def _insert(score, t_seen, stamp, call, o, shape, h, pts, t):
 
 
 @njit(**_OPT)
-def _carve(score, t_seen, t_free, stamp, call, o, shape, h, origin, ends, t, stop_short):
+def _carve(score, t_seen, t_free, stamp, call, o, r, shape, h, origin, ends, t, stop_short):
     step = 0.5 * h
     for n in range(ends.shape[0]):
         d0, d1, d2 = ends[n, 0] - origin[0], ends[n, 1] - origin[1], ends[n, 2] - origin[2]
@@ -81,7 +96,7 @@ def _carve(score, t_seen, t_free, stamp, call, o, shape, h, origin, ends, t, sto
             k = int(math.floor((origin[2] + f * d2) / h)) - o[2]
             if i < 0 or j < 0 or k < 0 or i >= shape[0] or j >= shape[1] or k >= shape[2]:
                 continue
-            idx = (i * shape[1] + j) * shape[2] + k
+            idx = _slot(i, j, k, r, shape)
             if stamp[idx] == call:
                 continue
             stamp[idx] = call
@@ -91,7 +106,7 @@ def _carve(score, t_seen, t_free, stamp, call, o, shape, h, origin, ends, t, sto
 
 
 @njit(**_OPT)
-def _see_through(score, t_seen, stamp, call, o, shape, h, keys, origin, R_sensor_ned, depth_m, fx, fy, cx, cy,
+def _see_through(score, t_seen, stamp, call, o, r, shape, h, keys, origin, R_sensor_ned, depth_m, fx, fy, cx, cy,
                  near_m, far_m, t):
     """A depth frame's free-space test of occupied voxels: a voxel in the view, between near_m
     and far_m, whose whole footprint on the image (the pixels its half-diagonal covers, one more
@@ -131,7 +146,7 @@ def _see_through(score, t_seen, stamp, call, o, shape, h, keys, origin, R_sensor
         i, j, k = keys[n, 0] - o[0], keys[n, 1] - o[1], keys[n, 2] - o[2]
         if i < 0 or j < 0 or k < 0 or i >= shape[0] or j >= shape[1] or k >= shape[2]:
             continue
-        idx = (i * shape[1] + j) * shape[2] + k
+        idx = _slot(i, j, k, r, shape)
         if stamp[idx] == call or score[idx] <= 0.0:
             continue
         stamp[idx] = call
@@ -141,17 +156,48 @@ def _see_through(score, t_seen, stamp, call, o, shape, h, keys, origin, R_sensor
 
 
 @njit(**_OPT)
-def _occupied(score, t_seen, o, shape, lo, hi, t, out):
+def _occupied(score, t_seen, o, r, shape, lo, hi, t, out):
     n = 0
     for i in range(max(0, lo[0]), min(shape[0], hi[0])):
         for j in range(max(0, lo[1]), min(shape[1], hi[1])):
-            base = (i * shape[1] + j) * shape[2]
+            base = (_wrap(i, r[0], shape[0]) * shape[1] + _wrap(j, r[1], shape[1])) * shape[2]
             for k in range(max(0, lo[2]), min(shape[2], hi[2])):
-                if score[base + k] > 0.0 and _value(score, t_seen, base + k, t) >= THRESHOLD:
+                idx = base + _wrap(k, r[2], shape[2])
+                if score[idx] > 0.0 and _value(score, t_seen, idx, t) >= THRESHOLD:
                     if n < out.shape[0]:
                         out[n, 0], out[n, 1], out[n, 2] = i + o[0], j + o[1], k + o[2]
                     n += 1
     return n
+
+
+@njit(**_OPT)
+def _clear_entering(score, t_seen, t_free, o_old, o_new, r_new, shape):
+    """Empty the voxels that enter the window when it rolls from key o_old to o_new: per axis, the
+    slab of the new window outside the old (all of it after a jump past the window)."""
+    for ax in range(3):
+        s = o_new[ax] - o_old[ax]
+        lo, hi = (max(0, shape[ax] - s), shape[ax]) if s > 0 else (0, min(shape[ax], -s))
+        if lo >= hi:
+            continue
+        r0 = (lo, hi) if ax == 0 else (0, shape[0])
+        r1 = (lo, hi) if ax == 1 else (0, shape[1])
+        r2 = (lo, hi) if ax == 2 else (0, shape[2])
+        for i in range(r0[0], r0[1]):
+            for j in range(r1[0], r1[1]):
+                base = (_wrap(i, r_new[0], shape[0]) * shape[1] + _wrap(j, r_new[1], shape[1])) * shape[2]
+                for k in range(r2[0], r2[1]):
+                    idx = base + _wrap(k, r_new[2], shape[2])
+                    score[idx], t_seen[idx], t_free[idx] = 0.0, 0.0, -np.inf
+
+
+@njit(**_OPT)
+def _forget(score, t_seen, t, floor):
+    gone = 0
+    for idx in range(score.shape[0]):
+        if score[idx] > 0.0 and score[idx] * math.exp(-(t - t_seen[idx]) / DECAY_TAU_S) < floor:
+            score[idx] = 0.0
+            gone += 1
+    return gone
 
 
 class VoxelMap:
@@ -159,11 +205,12 @@ class VoxelMap:
         self.h = float(voxel_m)
         self.shape = np.array([max(4, int(round(s / self.h))) for s in size_m], np.int64)
         n = int(np.prod(self.shape))          # 2 M voxels at 0.2 m: 33 MB
-        self.score = np.zeros(n, np.float32)
-        self.t_seen = np.zeros(n, np.float32)  # vehicle seconds: 0.25 ms resolution after an hour
+        self.score = np.full(n, 0.0, np.float32)     # written now (np.zeros would fault each page in flight)
+        self.t_seen = np.full(n, 0.0, np.float32)  # vehicle seconds: 0.25 ms resolution after an hour
         self.t_free = np.full(n, -np.inf, np.float32)
-        self.stamp = np.zeros(n, np.int32)     # the last insert/carve call that met the voxel
+        self.stamp = np.full(n, 0, np.int32)       # the last insert/carve call that met the voxel
         self.o = None                  # key of the window's first voxel (set by the first recentre)
+        self.r = None                  # o modulo the shape: where that voxel is stored (`_slot`)
         self.call = 0
         self.inserted = 0
         self.outside = 0               # returns that fell outside the window (dropped)
@@ -175,14 +222,10 @@ class VoxelMap:
         if self.o is not None and np.all(np.abs(want - self.o) <= self.shape // 4):
             return False
         if self.o is not None:
-            shift = want - self.o
-            new = [np.zeros_like(self.score), np.zeros_like(self.t_seen), np.full_like(self.t_free, -np.inf)]
-            src = tuple(slice(max(0, int(s)), int(n) + min(0, int(s))) for s, n in zip(shift, self.shape))
-            dst = tuple(slice(max(0, -int(s)), int(n) - max(0, int(s))) for s, n in zip(shift, self.shape))
-            for old, nw in zip((self.score, self.t_seen, self.t_free), new):
-                nw.reshape(tuple(self.shape))[dst] = old.reshape(tuple(self.shape))[src]
-            self.score, self.t_seen, self.t_free = new
+            _clear_entering(self.score, self.t_seen, self.t_free, self.o, want.astype(np.int64), want % self.shape,
+                            self.shape)
         self.o = want
+        self.r = want % self.shape
         return True
 
     def _next_call(self) -> int:
@@ -196,6 +239,8 @@ class VoxelMap:
         v.carve(np.zeros(3), np.array([[1.5, 0.0, 0.0]]), 0.0, 0.5)
         v.insert(np.array([[1.5, 0.0, 0.0]]), 0.0)
         v.occupied_keys(0.0, np.zeros(3), 2.0, 2.0)
+        v.recentre(np.full(3, 3.0))
+        v.forget(1.0)
         v.see_through(np.array([[1, 0, 0]]), np.zeros(3), np.eye(3), np.full((8, 8), np.inf), 4.0, 4.0, 4.0, 4.0,
                       0.2, 10.0, 0.0)
 
@@ -206,7 +251,7 @@ class VoxelMap:
             if not len(pts):
                 return
             self.recentre(pts.mean(axis=0))
-        self.outside += _insert(self.score, self.t_seen, self.stamp, self._next_call(), self.o, self.shape,
+        self.outside += _insert(self.score, self.t_seen, self.stamp, self._next_call(), self.o, self.r, self.shape,
                                 self.h, pts, float(t))
         self.inserted += len(pts)
 
@@ -218,7 +263,7 @@ class VoxelMap:
             return
         if self.o is None:
             self.recentre(o)
-        _carve(self.score, self.t_seen, self.t_free, self.stamp, self._next_call(), self.o, self.shape, self.h,
+        _carve(self.score, self.t_seen, self.t_free, self.stamp, self._next_call(), self.o, self.r, self.shape, self.h,
                o, ends, float(t), float(stop_short_m))
 
     def see_through(self, keys, origin_ned, R_ned_sensor, depth_m, fx: float, fy: float, cx: float, cy: float,
@@ -229,7 +274,7 @@ class VoxelMap:
         K = np.ascontiguousarray(np.asarray(keys, np.int64).reshape(-1, 3))
         if self.o is None or not len(K):
             return 0
-        return int(_see_through(self.score, self.t_seen, self.stamp, self._next_call(), self.o, self.shape, self.h,
+        return int(_see_through(self.score, self.t_seen, self.stamp, self._next_call(), self.o, self.r, self.shape, self.h,
                                 K, np.asarray(origin_ned, float), np.ascontiguousarray(np.asarray(R_ned_sensor, float).T),
                                 np.ascontiguousarray(depth_m, dtype=np.float64), float(fx), float(fy), float(cx),
                                 float(cy), float(near_m), float(far_m), float(t)))
@@ -248,10 +293,10 @@ class VoxelMap:
             lo = np.maximum(0, np.floor(c - r).astype(np.int64) - self.o)
             hi = np.minimum(self.shape, np.floor(c + r).astype(np.int64) + 1 - self.o)
         out = np.zeros((4096, 3), np.int64)
-        n = _occupied(self.score, self.t_seen, self.o, self.shape, lo, hi, float(t), out)
+        n = _occupied(self.score, self.t_seen, self.o, self.r, self.shape, lo, hi, float(t), out)
         if n > len(out):
             out = np.zeros((n, 3), np.int64)
-            n = _occupied(self.score, self.t_seen, self.o, self.shape, lo, hi, float(t), out)
+            n = _occupied(self.score, self.t_seen, self.o, self.r, self.shape, lo, hi, float(t), out)
         K = out[:n]
         if center_ned is not None and math.isfinite(radius_m):
             cc = (K[:, :2] + 0.5) * self.h
@@ -262,23 +307,30 @@ class VoxelMap:
         """(M, 3) centres of the occupied voxels (within radius of the centre, horizontally)."""
         return (self.occupied_keys(t, center_ned, radius_m) + 0.5) * self.h
 
-    def seen_free(self, key, t: float) -> bool:
-        """A ray passed through the voxel within DECAY_TAU_S and nothing is in it now."""
+    def _index(self, key) -> int | None:
+        """The storage index of the voxel with this key, or None outside the window."""
         if self.o is None:
-            return False
+            return None
         i, j, k = (int(x) - int(y) for x, y in zip(key, self.o))
         if not (0 <= i < self.shape[0] and 0 <= j < self.shape[1] and 0 <= k < self.shape[2]):
+            return None
+        return int(_slot(i, j, k, self.r, self.shape))
+
+    def cell(self, key) -> tuple | None:
+        """(score as stored, t_seen, t_free) of the voxel with this key; None outside the window."""
+        idx = self._index(key)
+        return None if idx is None else (float(self.score[idx]), float(self.t_seen[idx]), float(self.t_free[idx]))
+
+    def seen_free(self, key, t: float) -> bool:
+        """A ray passed through the voxel within DECAY_TAU_S and nothing is in it now."""
+        idx = self._index(key)
+        if idx is None:
             return False
-        idx = (i * self.shape[1] + j) * self.shape[2] + k
         return t - self.t_free[idx] < DECAY_TAU_S and _value(self.score, self.t_seen, idx, t) < THRESHOLD
 
     def forget(self, t: float) -> int:
         """Zero the voxels whose score decayed below 5 % of the threshold; returns how many."""
-        live = self.score > 0.0
-        v = self.score[live] * np.exp(-(t - self.t_seen[live]) / DECAY_TAU_S)
-        gone = np.flatnonzero(live)[v < 0.05 * THRESHOLD]
-        self.score[gone] = 0.0
-        return int(len(gone))
+        return int(_forget(self.score, self.t_seen, float(t), 0.05 * THRESHOLD))
 
     @property
     def count(self) -> int:

@@ -143,6 +143,28 @@ def test_the_window_rolls_with_the_vehicle_and_keeps_what_is_in_both():
     assert vm.outside == 1
 
 
+def test_the_window_rolls_keeping_what_is_in_both_and_a_jump_past_it_clears_it():
+    rng = np.random.default_rng(5)
+    moved = 0
+    for _ in range(20):
+        vm = VoxelMap(0.2, size_m=(6.0, 4.0, 3.0))
+        vm.recentre(np.zeros(3))
+        vm.carve(np.zeros(3), rng.uniform(-3, 3, (300, 3)), 0.5, 0.2)
+        vm.insert(rng.uniform(-3, 3, (2000, 3)), 1.0)
+        o0, n = vm.o.copy(), vm.shape.copy()
+        keys = [tuple(o0 + d) for d in np.ndindex(*n)]
+        before = {k: vm.cell(k) for k in keys}
+        assert sum(c[0] > 0 for c in before.values()) > 100 and sum(c[2] > 0 for c in before.values()) > 100
+        moved += vm.recentre(rng.uniform(-2.5, 2.5, 3) * [1.0, 0.6, 0.4])
+        now = {tuple(vm.o + d) for d in np.ndindex(*n)}
+        for k in now:                                    # every voxel of the new window, by its key
+            assert vm.cell(k) == before.get(k, (0.0, 0.0, -math.inf)), k
+        assert all(vm.cell(k) is None for k in keys if k not in now)
+    assert moved >= 10
+    vm.recentre(np.array([9.0, 0.0, -5.0]))              # an estimate reset past the window: nothing kept
+    assert vm.count == 0 and not len(vm.occupied(1.0))
+
+
 def test_a_planar_ray_through_a_voxel_clears_it():
     vm = VoxelMap(0.2)
     vm.insert(np.array([[1.05, 0.05, -1.0]]), 0.0)
