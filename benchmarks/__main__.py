@@ -126,11 +126,13 @@ def _r(x, nd):
 
 
 def _verdict(key: str, out: dict) -> str:
-    if key not in GOALS or out.get(key) is None:
+    """The row's goal: its median's and, when the p99 has a goal too, both (MISSED if either is)."""
+    keys = [k for k in (key, key + "_p99") if k in GOALS and out.get(k) is not None]
+    if not keys:
         return ""
-    lim, op = GOALS[key]
-    ok = out[key] <= lim if op == "<=" else out[key] >= lim
-    return f"{'met' if ok else 'MISSED'} ({op} {lim:g})"
+    ok = all(out[k] <= GOALS[k][0] if GOALS[k][1] == "<=" else out[k] >= GOALS[k][0] for k in keys)
+    lim, op = GOALS[keys[0]]
+    return f"{'met' if ok else 'MISSED'} ({op} {lim:g}{', p99 too' if len(keys) > 1 else ''})"
 
 
 ROWS = [

@@ -34,6 +34,7 @@ class OnboardMap:
         self.t_mission = math.nan      # the mission's clock at this tick (the runner sets it; the log's t)
         self.history: list = []        # (t vehicle s, p_ned, occupied voxel centres NED, boxes)
         self._t_next = -1e9
+        self._forget_due = False
         self.see_through = bool(see_through)     # depth frames clear what they look through (_see_through)
         self.counts = {"no_pose": 0, "frames": 0, "scans": 0, "updates": 0, "rejected_points": 0,
                        "seen_through": 0}
@@ -118,10 +119,13 @@ class OnboardMap:
         # of the tick that read it), and at least every `every_s` (decay, the vehicle's moves)
         if not fresh and t < self._t_next:
             self.t_read = None
+            if self._forget_due:       # housekeeping in a tick with no returns to refit on
+                self._forget_due = False
+                self.vox.forget(t)
             return None
         self.t_read = w0 if fresh else None
         if self.counts["updates"] % 50 == 0:
-            self.vox.forget(t)
+            self._forget_due = True    # drops only voxels far below the threshold: not the law's map
         self._t_next = t + self.every_s
         keys = self.vox.occupied_keys(t, s.p_ned, self.radius_m, math.inf if self.extrude else self.band_m)
         boxes = objects.fit(keys, self.vox.h, self.ground_z, extrude=self.extrude,
