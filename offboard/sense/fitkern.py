@@ -4,7 +4,8 @@ that cost most of a depth frame's map update in numpy (small arrays, ~30 calls a
 `rectangles`: a component's oriented rectangles (principal axes, split along the long axis while
 it fills too little of its box). `slab_components`: a slab's connected footprints and their
 heights. `outline_circle`: the circle fitted to a footprint's outline. The same
-arithmetic as the numpy code they replaced, to rounding (docs/SENSING.md, "Costs")."""
+arithmetic as the numpy code they replaced, to rounding (docs/SENSING.md, `objects.py`; figures
+in docs/BENCHMARKS.md, "Sensing costs")."""
 from __future__ import annotations
 
 import math
@@ -234,7 +235,7 @@ def outline_circle(xy, h, bcx, bcy, bhx, bhy):
     (n outline cells, centre n, centre e, fitted radius, rms distance from the circle, rms
     distance from the box's faces (box centre bc, half extents bh), the covering radius); the
     circle is the algebraic least-squares fit (its 3 x 3 normal equations). n = 0: no fit
-    (a singular system: collinear outline)."""
+    (a singular system, a collinear outline, or no real circle)."""
     i0, j0 = xy[0, 0], xy[0, 1]
     i1, j1 = i0, j0
     for n in range(xy.shape[0]):
@@ -285,7 +286,9 @@ def outline_circle(xy, h, bcx, bcy, bhx, bhy):
     if not ok:
         return 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     r2 = sol[2] + sol[0] ** 2 + sol[1] ** 2
-    r_fit = math.sqrt(r2) if r2 > 0.0 else 0.0
+    if not r2 > 0.0:                       # no real circle
+        return 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    r_fit = math.sqrt(r2)
     s_disc = 0.0
     s_box = 0.0
     r_cover = 0.0
@@ -294,7 +297,7 @@ def outline_circle(xy, h, bcx, bcy, bhx, bhy):
         s_disc += (d - r_fit) ** 2
         r_cover = max(r_cover, d)
         s_box += min(abs(bhx - abs(px[n] - bcx)), abs(bhy - abs(py[n] - bcy))) ** 2
-    return m, cx + sol[0], cy + sol[1], r_fit if r2 > 0.0 else -1.0, math.sqrt(s_disc / m), math.sqrt(s_box / m), r_cover
+    return m, cx + sol[0], cy + sol[1], r_fit, math.sqrt(s_disc / m), math.sqrt(s_box / m), r_cover
 
 
 def warm_up() -> None:

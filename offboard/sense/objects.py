@@ -141,7 +141,7 @@ def _rounded(cells: list, h: float, box_centre: np.ndarray, box_half: np.ndarray
     m, cn, ce, r_fit, rms_disc, rms_box, r_cover = fitkern.outline_circle(
         np.ascontiguousarray(xy, np.int64), h, float(box_centre[0]), float(box_centre[1]),
         float(box_half[0]), float(box_half[1]))
-    if m < ROUND_MIN_CELLS or not r_fit > 0.0:                 # too few, collinear or no real circle
+    if m < ROUND_MIN_CELLS:                                    # too few, collinear or no real circle
         return box
     if (r_fit > ROUND_R_MAX or rms_disc > ROUND_RMS * h or rms_box < ROUND_BOX_RATIO * rms_disc
             or r_cover > math.hypot(box_half[0], box_half[1])):

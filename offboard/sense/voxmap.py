@@ -50,11 +50,17 @@ def _wrap(i, r, n):
 
 
 @njit(**_OPT)
-def _slot(i, j, k, r, shape):
-    """Where the window's voxel (i, j, k) is stored: the grid is a ring in each axis (r: the
+def _column(i, j, r, shape):
+    """Where the window's column (i, j) starts in storage: the grid is a ring in each axis (r: the
     window's first key modulo the shape, `VoxelMap.r`), so rolling the window moves no voxel
-    (`_clear_entering`). 0 <= i, j, k < shape."""
-    return (_wrap(i, r[0], shape[0]) * shape[1] + _wrap(j, r[1], shape[1])) * shape[2] + _wrap(k, r[2], shape[2])
+    (`_clear_entering`). 0 <= i, j < shape; its voxel k is at + _wrap(k, r[2], shape[2])."""
+    return (_wrap(i, r[0], shape[0]) * shape[1] + _wrap(j, r[1], shape[1])) * shape[2]
+
+
+@njit(**_OPT)
+def _slot(i, j, k, r, shape):
+    """Where the window's voxel (i, j, k) is stored (`_column`)."""
+    return _column(i, j, r, shape) + _wrap(k, r[2], shape[2])
 
 
 @njit(**_OPT)
@@ -160,7 +166,7 @@ def _occupied(score, t_seen, o, r, shape, lo, hi, t, out):
     n = 0
     for i in range(max(0, lo[0]), min(shape[0], hi[0])):
         for j in range(max(0, lo[1]), min(shape[1], hi[1])):
-            base = (_wrap(i, r[0], shape[0]) * shape[1] + _wrap(j, r[1], shape[1])) * shape[2]
+            base = _column(i, j, r, shape)
             for k in range(max(0, lo[2]), min(shape[2], hi[2])):
                 idx = base + _wrap(k, r[2], shape[2])
                 if score[idx] > 0.0 and _value(score, t_seen, idx, t) >= THRESHOLD:
@@ -184,7 +190,7 @@ def _clear_entering(score, t_seen, t_free, o_old, o_new, r_new, shape):
         r2 = (lo, hi) if ax == 2 else (0, shape[2])
         for i in range(r0[0], r0[1]):
             for j in range(r1[0], r1[1]):
-                base = (_wrap(i, r_new[0], shape[0]) * shape[1] + _wrap(j, r_new[1], shape[1])) * shape[2]
+                base = _column(i, j, r_new, shape)
                 for k in range(r2[0], r2[1]):
                     idx = base + _wrap(k, r_new[2], shape[2])
                     score[idx], t_seen[idx], t_free[idx] = 0.0, 0.0, -np.inf
