@@ -71,9 +71,10 @@ def _slab_rectangles(sub: np.ndarray, ij0: np.ndarray, h: float) -> list:
 
 
 def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: bool = False,
-        top_z_ned: float | None = None) -> geo.PrimArrays:
+        top_z_ned: float | None = None, bottom_z_ned: float | None = None) -> geo.PrimArrays:
     """Boxes for the occupied voxel keys (N, 3) int (voxel (i, j, k) spans [i h, (i + 1) h) in
-    NED). `top_z_ned`: the band's top (extruded columns end there)."""
+    NED). Extruded columns run from the ground (or, with none known, `bottom_z_ned`: the band's
+    bottom) to at least `top_z_ned`, the band's top."""
     keys = np.asarray(keys, np.int64).reshape(-1, 3)
     if not len(keys):
         return geo.PrimArrays.empty()
@@ -111,6 +112,8 @@ def fit(keys: np.ndarray, h: float, ground_z_ned: float | None = None, extrude: 
             z_top = min(z_top, float(top_z_ned))
         if ground_z_ned is not None and (extrude or ground_z_ned - z_bot <= GROUND_JOIN_M):
             z_bot = max(z_bot, float(ground_z_ned))
+        elif extrude and bottom_z_ned is not None:
+            z_bot = max(z_bot, float(bottom_z_ned))
         u = rect[1]
         axes[i] = np.array([[u[0], -u[1], 0.0], [u[1], u[0], 0.0], [0.0, 0.0, 1.0]])
         center[i] = [rect[0][0], rect[0][1], 0.5 * (z_top + z_bot)]

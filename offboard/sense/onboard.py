@@ -45,6 +45,7 @@ class OnboardMap:
         gz = getattr(base_map, "ground_z_ned", None)
         self.ground_z = None if gz is None else float(gz)
         self.counts["ground_returns"] = 0
+        self._k_flat: int | None = None    # the grid layer the planar evidence is kept in (_z_flat)
 
     def _valid(self, origin: np.ndarray, p: np.ndarray, min_m: float) -> np.ndarray:
         """The returns that can be obstacles: finite, and at least max(MIN_RETURN_M, the sensor's
@@ -74,6 +75,34 @@ class OnboardMap:
         near = max(MIN_RETURN_M, float(x.min_m))
         self.counts["seen_through"] += self.vox.see_through(keys, pose[0], pose[1], d, x.fx, x.fy, x.cx, x.cy,
                                                             near, float(x.max_m), tv)
+
+    def _flat(self, *arrays):
+        """The planar sensor's points moved to one layer of the grid (`_z_flat`): the 2.5-D
+        reading made in the map, not only in the fit. A horizontal scan sees a column at one
+        height, and the vehicle's tilt puts that height anywhere in a band of metres; in 3-D,
+        a return kept the voxel at the height it hit, and only a later ray at that same height
+        could clear it. On real PX4 EKF2's heading is 8-10 deg off SIH's truth in most boots:
+        what a sensor sees is rotated about the vehicle, so a trunk's returns move across the
+        map as the vehicle approaches it (0.17 m per metre flown) and stayed, a box reaching
+        1 m into the gap beside it (docs/SENSING.md). In one layer every bin's ray clears the
+        columns it passes, whatever the tilt. Ground returns are told apart before this, at
+        their true height."""
+        z = self._z_flat()
+        out = []
+        for a in arrays:
+            a = np.array(a, float, copy=True).reshape(-1, 3)
+            a[:, 2] = z
+            out.append(a)
+        out[0] = out[0].reshape(3)
+        return out
+
+    def _z_flat(self) -> float:
+        """The layer the planar evidence is kept in: the window's middle layer when first needed,
+        kept while the window holds it (a roll that drops it clears it: then the new middle)."""
+        v = self.vox
+        if self._k_flat is None or not (v.o[2] <= self._k_flat < v.o[2] + v.shape[2]):
+            self._k_flat = int(v.o[2] + v.shape[2] // 2)
+        return (self._k_flat + 0.5) * v.h
 
     def _off_ground(self, p: np.ndarray) -> np.ndarray:
         if self.ground_z is None or not len(p):
@@ -110,9 +139,12 @@ class OnboardMap:
             else:
                 origin, hits, free = pts.planar_rays(x, *pose)
                 hits = self._valid(origin, hits, x.min_m)
-                self.vox.carve(origin, np.vstack([hits, self._valid(origin, free, x.min_m)]), tv,
-                               stop_short_m=self.vox.h)
-                self.vox.insert(self._off_ground(hits), tv)
+                free = self._valid(origin, free, x.min_m)
+                found = self._off_ground(hits)
+                if self.extrude:        # one height seen: its evidence is 2-D (_flat)
+                    origin, hits, free, found = self._flat(origin, hits, free, found)
+                self.vox.carve(origin, np.vstack([hits, free]), tv, stop_short_m=self.vox.h)
+                self.vox.insert(found, tv)
                 self.counts["scans"] += 1
                 fresh += 1
         # the law's map is refit in the tick new returns arrive (so a frame reaches the setpoint
@@ -129,7 +161,7 @@ class OnboardMap:
         self._t_next = t + self.every_s
         keys = self.vox.occupied_keys(t, s.p_ned, self.radius_m, math.inf if self.extrude else self.band_m)
         boxes = objects.fit(keys, self.vox.h, self.ground_z, extrude=self.extrude,
-                            top_z_ned=float(s.p_ned[2]) - self.band_m)
+                            top_z_ned=float(s.p_ned[2]) - self.band_m, bottom_z_ned=float(s.p_ned[2]) + self.band_m)
         if self.keep_history:
             self.history.append((t, np.array(s.p_ned, float), (keys + 0.5) * self.vox.h, boxes, self.t_mission))
         self.max_boxes = max(self.max_boxes, len(boxes))

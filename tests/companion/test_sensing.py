@@ -314,3 +314,77 @@ def test_a_sensed_flight_in_lockstep_is_the_same_flight_each_time(tmp_path):
     assert len(ra["t"]) > 50 and sorted(ra.files) == sorted(rb.files)
     for k in ra.files:
         assert np.array_equal(ra[k], rb[k]), k
+
+
+class _Scans:
+    """A stand-in for SensorStream: hands the OnboardMap the scans queued for it."""
+
+    def __init__(self):
+        self.queue, self.counts = [], {}
+
+    def poll(self):
+        out, self.queue = self.queue, []
+        return out
+
+
+def _planar_scan(t, p_true, R_true, trunk_ne, trunk_r, max_m=12.0):
+    """72 bins of 5 deg from the true pose against one upright trunk (exact: the ray's
+    horizontal part against the circle); the ground beyond 0 m (NED) returns too."""
+    from offboard.sense.stream import PlanarScan
+    b = np.radians(5.0 * np.arange(72))
+    rng = np.full(72, np.inf)
+    for i, bi in enumerate(b):
+        d = R_true @ np.array([math.cos(bi), math.sin(bi), 0.0])
+        hz = math.hypot(d[0], d[1])
+        u = d[:2] / hz
+        c = np.asarray(trunk_ne) - p_true[:2]
+        along = float(u @ c)
+        miss2 = float(c @ c) - along * along
+        cand = []
+        if along > 0 and miss2 < trunk_r ** 2:
+            cand.append((along - math.sqrt(trunk_r ** 2 - miss2)) / hz)
+        if d[2] > 1e-9:
+            cand.append(-p_true[2] / d[2])                       # the ground
+        r = min(cand) if cand else np.inf
+        rng[i] = r if r <= max_m else np.inf
+    return ("planar", PlanarScan(t, "body_frd", b, rng, 0.2, max_m))
+
+
+def test_a_planar_map_keeps_what_the_scans_see_now_whatever_the_tilt_and_heading_error():
+    """The planar sensor's evidence is 2-D (OnboardMap._flat): with EKF2's heading 9.5 deg off the
+    truth (real PX4 SIH boots: 8-10 deg) a trunk's returns move across the map as the vehicle
+    flies at it, and the vehicle's pitching puts them at heights 0.2-1.5 m apart. The box the law
+    flies on at the end is where the last scans put the trunk, not the smear of the approach
+    (0.37 m from its centre as seen now, radius 0.2; in 3-D voxels, where a level ray never
+    cleared what a pitched one had put lower, 1.14 m)."""
+    from types import SimpleNamespace
+
+    from offboard import frames
+    from offboard.config.maps import empty_map
+    from offboard.sense.onboard import OnboardMap
+    trunk, r_trunk, err = np.array([8.0, 1.2]), 0.2, math.radians(9.5)
+    src = _Scans()
+    ob = OnboardMap(src, empty_map("NED").with_ground_default(9.81), every_s=0.0, extrude=True)
+    boxes = None
+    for n in range(80):                                  # 10 Hz, 0.08 m a scan: 6.4 m toward the trunk
+        t = 1.0 + 0.1 * n
+        p = np.array([0.08 * n, 0.0, -2.0])
+        pitch = math.radians(15.0) * math.sin(2 * math.pi * 0.7 * t)
+        R_true = frames.rot_from_euler(0.0, pitch, 0.0)
+        q_est = frames.rot_to_quat(frames.rot_from_euler(0.0, pitch, err))   # the estimate's heading
+        s = SimpleNamespace(has_position=True, has_attitude=True, t_pos_vehicle=t, p_ned=p, q_wxyz=q_est)
+        src.queue.append(_planar_scan(t, p, R_true, trunk, r_trunk))
+        boxes = ob.tick(s).prims
+    # where the last scan puts the trunk: rotated about the vehicle by the heading error
+    p_end = np.array([0.08 * 79, 0.0])
+    Rz = np.array([[math.cos(err), -math.sin(err)], [math.sin(err), math.cos(err)]])
+    seen = p_end + Rz @ (trunk - p_end)
+    assert len(boxes) >= 1
+    from offboard import geometry as geo
+    far = 0.0
+    for i in range(len(boxes)):            # how far each box reaches from the trunk as seen now
+        c, a, hlf, rad = boxes.center[i], boxes.axes[i], boxes.half[i], boxes.radius[i]
+        corners = [c[:2] + a[:2, 0] * sx * hlf[0] + a[:2, 1] * sy * hlf[1] for sx in (-1, 1) for sy in (-1, 1)]
+        far = max(far, max(np.linalg.norm(k - seen) for k in corners) + rad)
+    assert far <= r_trunk + 0.35, (far, boxes.center, boxes.half)
+    assert set(boxes.kind.tolist()) == {geo.BOX}
