@@ -8,6 +8,7 @@ import sys
 
 from offboard.config import ConfigError
 from offboard.spin import DEFAULT_SPIN_S
+from sim.estimator import MODELS as ESTIMATORS
 from sim.params import ParamError, parse_cli_param
 
 
@@ -32,9 +33,10 @@ def build_parser() -> argparse.ArgumentParser:
                          f"is free (0: always block; default {DEFAULT_SPIN_S * 1e6:g})")
     ap.add_argument("--truth-log", default=None, metavar="FILE.csv", help="write the truth log here")
     ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="set a PX4 parameter")
-    ap.add_argument("--estimator", choices=("off", "px4_sih"), default=None,
+    ap.add_argument("--estimator", choices=ESTIMATORS, default=None,
                     help="what telemetry reports: the truth (off) or truth + PX4 EKF2-like errors "
-                         "(px4_sih); default: the vehicle's sim.estimator")
+                         "(px4_sih; px4_sih_boots adds EKF2's heading offset across boots); "
+                         "default: the vehicle's sim.estimator")
     ap.add_argument("--estimator-seed", type=int, default=1, metavar="N", help="seed of the estimator errors")
     ap.add_argument("--no-odometry", action="store_true",
                     help="a vehicle without ODOMETRY (331): refused, never sent (the companion's fallback)")

@@ -19,11 +19,19 @@ Model (`PX4_SIH`), every process seeded, advanced once per physics step:
   constant (on PX4 the errors are near zero before take-off and build up within seconds of it).
 The same raw gyro noise can feed the rate loop (`noise_in_rate_loop`, see docs/SIMULATOR.md).
 
+`px4_sih_boots`: the same, plus a heading offset per flight (one PX4 boot), N(0, 6.4 deg), and a
+yaw residual of 3.6 deg. Measured on 22 real-PX4 forest and scene flights, one boot each (EKF2's
+heading against SIH's truth over each companion flight, docs/SIMULATOR.md): pooled rms 7.5 deg,
+the flights' means rms 6.4 deg, within a flight sd 3.6 deg. PX4_SIH's 5 deg came from two boots
+(the EKF study below) and misses the spread between boots. An offset about NED down: the
+estimate's attitude only (EKF2's position and velocity come from GNSS in the true frame).
+
 `off`: the estimate is the truth, the same object. The physics, the collision check and the truth
 log never see any of this.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -33,7 +41,7 @@ from numba import njit
 from offboard.dynamics import RigidBodyState
 from sim.ratectl import LowPass2p
 
-MODELS = ("off", "px4_sih")
+MODELS = ("off", "px4_sih", "px4_sih_boots")
 G = 9.80665
 
 
@@ -52,6 +60,7 @@ class ErrorModel:
     noise_in_rate_loop: bool
     ground_level: float = 0.1
     level_tau_s: float = 5.0
+    heading_offset_sigma_rad: float = 0.0   # a constant per flight about NED down (px4_sih_boots)
 
     def pos_tau_r(self) -> np.ndarray:
         """tau_r per axis from var(e_p) = sv² tr² tv / (tr + tv) = sp²."""
@@ -75,10 +84,16 @@ PX4_SIH = ErrorModel(
 )
 
 
+# PX4_SIH with EKF2's heading across boots (22 real-PX4 flights, one boot each: module text)
+PX4_SIH_BOOTS = dataclasses.replace(
+    PX4_SIH, att_sigma_rad=(PX4_SIH.att_sigma_rad[0], PX4_SIH.att_sigma_rad[1], math.radians(3.6)),
+    heading_offset_sigma_rad=math.radians(6.4))
+
+
 def model_named(name: str) -> ErrorModel | None:
     if name not in MODELS:
         raise ValueError(f"estimator model {name!r}: expected one of {', '.join(MODELS)}")
-    return PX4_SIH if name == "px4_sih" else None
+    return {"px4_sih": PX4_SIH, "px4_sih_boots": PX4_SIH_BOOTS}.get(name)
 
 
 BLOCK = 1024          # steps of every error process computed at once (one compiled loop)
@@ -118,6 +133,12 @@ class Estimator:
         self._k = BLOCK                                    # row of the block in use
         self._cache = None
         self.x, self.e_p, self._g_raw, self._g_lp = self._x, self._p, np.zeros(3), np.zeros(3)
+        # the heading offset from its own stream: the other processes' draws stay as they were
+        psi = m.heading_offset_sigma_rad * np.random.default_rng([0x5E57, int(seed), 0xB007]).standard_normal() \
+            if m.heading_offset_sigma_rad > 0 else 0.0
+        self.heading_offset_rad = float(psi)
+        self._R_heading = np.array([[math.cos(psi), -math.sin(psi), 0.0], [math.sin(psi), math.cos(psi), 0.0],
+                                    [0.0, 0.0, 1.0]])
 
     def _refill(self) -> None:
         n = self.rng.standard_normal((BLOCK, 11))
@@ -181,8 +202,11 @@ class Estimator:
         lv, x = self.level, self.x
         bx, by = float(x[3]), float(x[4])
         R_err = _exp((lv * (float(x[0]) + by / G), lv * (float(x[1]) - bx / G), lv * float(x[2])))
+        R_est = truth.R_ned_frd @ R_err
+        if self.heading_offset_rad:
+            R_est = self._R_heading @ R_est
         est = RigidBodyState(truth.p_ned + lv * self.e_p, truth.v_ned + lv * x[5:8],
-                             truth.R_ned_frd @ R_err, truth.omega_frd + self.rate_noise, truth.u, truth.u_dot)
+                             R_est, truth.omega_frd + self.rate_noise, truth.u, truth.u_dot)
         self._cache = (truth, est)
         return est
 

@@ -18,9 +18,10 @@ from offboard.config import ConfigError, Vehicle, load_vehicle
 from offboard.config.fields import Fields
 from offboard.config.schema import REQUIRED, Param, Table
 from offboard.paths import resolve_config
+from sim.estimator import MODELS as MODELS_ESTIMATOR
 
 MODELS = ("quad_x", "satellite")
-ESTIMATORS = ("off", "px4_sih")          # sim.estimator.MODELS
+ESTIMATORS = MODELS_ESTIMATOR
 AXES = ("roll", "pitch", "yaw")
 
 

@@ -499,6 +499,8 @@ def load_spec(path: str | Path) -> Spec:
             wind = {**wind, "seed": scene["seed"]}
         if fault is not None and fault["seed"] == "scene":
             fault = {**fault, "seed": scene["seed"]}
+        if est is not None and est.get("--estimator-seed") == "scene":     # one PX4 boot a scene
+            est = {**est, "--estimator-seed": scene["seed"]}
         flights.append({"runner": runner, "scene": scene, "vehicle": vname, "vehicle_file": vpath,
                         "gains_file": gpath, "gains_override": combo,
                         "gains": {k: gdoc[k] for k in GAIN_KEYS if k in gdoc},

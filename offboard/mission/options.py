@@ -210,7 +210,8 @@ FLY_ONLY = (  # `fly`'s own; `mission` drops the first four (PX4's mission items
         metavar="FLAG"),
     opt("verbose", "bool", "", "one JSON line per mission event on stderr", False),
     opt("estimator", "str", "", "bundled simulator: its telemetry is the truth (off: the margin is the radius "
-        "alone) or carries EKF2-like errors (px4_sih)", choices=("off", "px4_sih"),
+        "alone) or carries EKF2-like errors (px4_sih; px4_sih_boots: with EKF2's heading offset across "
+        "boots)", choices=("off", "px4_sih", "px4_sih_boots"),
         absent="the vehicle file's sim.estimator"),
     NO_ROUTE,
     opt("sense", "str", "", "fly on what the vehicle's sensors see (docs/SENSING.md): a 72-bin planar range "

@@ -89,6 +89,17 @@ def test_estimator_flags_pass_through_when_the_simulator_has_them(tmp_path):
     assert i > fl.index("--wind-seed") and fl[i + 1] in ("3", "8")
 
 
+def test_the_estimator_seed_can_be_the_scenes(tmp_path):
+    """`estimator_seed: scene`: each scene its own estimator errors (one PX4 boot a flight)."""
+    from offboard.batch.runners import sim_flags
+    mav = (GOOD.replace("runner: inprocess", "runner: mavlink")
+           + "  estimator: {estimator: px4_sih_boots, estimator_seed: scene}\n")
+    s = load_spec(_write(tmp_path, mav))
+    seeds = {(f["scene"]["seed"], sim_flags(f)[sim_flags(f).index("--estimator-seed") + 1]) for f in s.flights}
+    assert seeds == {(0, "0"), (1, "1"), (2, "2")}
+    assert all(sim_flags(f)[sim_flags(f).index("--estimator") + 1] == "px4_sih_boots" for f in s.flights)
+
+
 def test_unreachable_scheduler(tmp_path):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

@@ -228,3 +228,26 @@ def test_takeoff_hold_land_on_the_estimate_completes_and_hold_wanders(start_sim,
     rms = float(np.sqrt(np.mean(np.sum((p - p.mean(0)) ** 2, axis=1))))
     assert 0.1 < rms < 1.5, rms
     assert abs(tr["z_ned"][m].mean() + 2.5) < 1.0                      # MIS_TAKEOFF_ALT 2.5 m, in truth
+
+
+def test_px4_sih_boots_adds_a_heading_offset_per_boot_and_nothing_else():
+    """px4_sih_boots: EKF2's heading offset across boots, N(0, 6.4 deg), one per seed (one PX4
+    boot), about NED down: the heading moves, the tilt and the position do not. px4_sih's own
+    processes are the same draws (the offset has its own stream)."""
+    boots = model_named("px4_sih_boots")
+    truth = RigidBodyState(np.array([1.0, 2.0, -3.0]), np.zeros(3), frames.rot_from_euler(0.1, -0.05, 0.3),
+                           np.zeros(3), 9.81, 0.0)
+    offsets = []
+    for seed in range(200):
+        e = Estimator(boots, seed, 0.02)
+        e.level, e._x[:], e._p[:] = 1.0, 0.0, 0.0    # only the offset: the other errors zeroed
+        est = e.estimate(truth)
+        psi = frames.euler_frd_from_rot(est.R_ned_frd)[2] - frames.euler_frd_from_rot(truth.R_ned_frd)[2]
+        assert psi == pytest.approx(e.heading_offset_rad, abs=1e-9)
+        assert est.R_ned_frd[2] == pytest.approx(truth.R_ned_frd[2], abs=1e-12)   # the same tilt: only about down
+        assert np.array_equal(est.p_ned, truth.p_ned) and np.array_equal(est.v_ned, truth.v_ned)
+        offsets.append(e.heading_offset_rad)
+    assert math.degrees(np.std(offsets)) == pytest.approx(6.4, rel=0.2)
+    assert Estimator(boots, 3, 0.02).heading_offset_rad == Estimator(boots, 3, 0.02).heading_offset_rad
+    a, b = Estimator(PX4_SIH, 5, 0.02), Estimator(boots, 5, 0.02)
+    assert np.array_equal(a._x[3:], b._x[3:]) and a.heading_offset_rad == 0.0
