@@ -17,7 +17,8 @@ from pathlib import Path
 from .atomic import write_json_atomic
 from .outcome import Outcome, exit_code
 
-SUMMARY_VERSION = 1          # written as `summary_version`; files without it are version 0 (same keys)
+SUMMARY_VERSION = 2          # written as `summary_version`; files without it are version 0 (1's keys);
+#                              2 added hold_point
 VERSION_KEY = "summary_version"
 
 
@@ -38,6 +39,7 @@ class FlightSummary:
     stalls: list | None = None             # [{t, at_map, ...}] the progress monitor's
     replans: int | None = None
     hold_confirmed: bool | None = None
+    hold_point: dict | None = None         # an abort's Hold point back along the path: {at_map, from_m}
     # what was flown, and how
     goal_map: list | None = None           # [x, y, z] in `frame`
     map: str | None = None

@@ -177,7 +177,7 @@ class Simulator:
         self.handlers = Handlers(HandlerParts(
             commander=self.commander, flight=self.flight, params=self.params, telemetry=self.telemetry,
             links=self.links, notices=self.notices, mission=self.mission, log=self.log,
-            obstacle_distance=self.obstacle_distance, on_setpoint=self.lockstep.on_setpoint,
+            obstacle_distance=self.obstacle_distance, navigator=self.navigator, on_setpoint=self.lockstep.on_setpoint,
             sender_ok=self.gate.sender_ok, param_changed=self.param_changed))
         self.sensing = None
         if cfg.sense:

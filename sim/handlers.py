@@ -22,6 +22,7 @@ from sim.transport import COMPID, SYSID, mavlink2 as mv
 CMD_NAV_LOITER_UNLIM, CMD_NAV_RTL, CMD_NAV_LAND, CMD_NAV_TAKEOFF = (
     mv.MAV_CMD_NAV_LOITER_UNLIM, mv.MAV_CMD_NAV_RETURN_TO_LAUNCH, mv.MAV_CMD_NAV_LAND, mv.MAV_CMD_NAV_TAKEOFF)
 CMD_DO_SET_MODE, CMD_ARM_DISARM = mv.MAV_CMD_DO_SET_MODE, mv.MAV_CMD_COMPONENT_ARM_DISARM
+CMD_DO_REPOSITION = mv.MAV_CMD_DO_REPOSITION
 CMD_SET_MESSAGE_INTERVAL, CMD_REQUEST_MESSAGE, CMD_REQUEST_AUTOPILOT_CAPABILITIES = (
     mv.MAV_CMD_SET_MESSAGE_INTERVAL, mv.MAV_CMD_REQUEST_MESSAGE, mv.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES)
 # Messages that command the vehicle: accepted only from the expected senders (--accept-sysid/-compid).
@@ -46,6 +47,7 @@ class HandlerParts:
     mission: object                        # sim/mission.py's MissionStore
     log: object                            # sim/truthlog.py's TruthLog
     obstacle_distance: object              # sim/shown.py's ObstacleDistanceSeen
+    navigator: object                      # sim/navigator.py's Navigator (DO_REPOSITION's Hold point)
     on_setpoint: Callable[[object, str], None]
     sender_ok: Callable[[object], bool] = lambda msg: True
     param_changed: Callable[[str], None] = lambda name: None
@@ -131,6 +133,8 @@ class Handlers:
             res = c.request_mode("AUTO.RTL", t)
         elif command == CMD_NAV_LOITER_UNLIM:
             res = c.request_mode("AUTO.LOITER", t)
+        elif command == CMD_DO_REPOSITION:
+            res = self._reposition(p)
         elif command == CMD_SET_MESSAGE_INTERVAL:
             res = self._set_interval(link, p[0], p[1])
         elif command in (CMD_REQUEST_MESSAGE, CMD_REQUEST_AUTOPILOT_CAPABILITIES):
@@ -155,6 +159,28 @@ class Handlers:
             return cmdr.DENIED
         name = px4.mode_name(px4.encode_custom_mode(int(p[1]) & 0xFF, int(p[2]) & 0xFF))
         return self.p.commander.request_mode(name, self.p.flight.t_sim)
+
+    def _reposition(self, p: list) -> int:
+        """MAV_CMD_DO_REPOSITION as PX4 v1.16 takes it: armed only; with the change-mode flag
+        (param2 bit 0) it switches to Hold (AUTO.LOITER), which then flies to the point at param1
+        m/s (> 0; else MPC_XY_CRUISE) and holds there; NaN latitude/longitude/altitude keep the
+        current one. Without the flag, a vehicle already in Hold moves its Hold point."""
+        parts, c = self.p, self.p.commander
+        if not c.armed or not parts.flight.is_multicopter:
+            return cmdr.DENIED
+        flags = int(p[1]) if math.isfinite(p[1]) else 0
+        if flags & 1:
+            res = c.request_mode("AUTO.LOITER", parts.flight.t_sim)
+            if res != cmdr.ACCEPTED:
+                return res
+        elif c.nav != "AUTO.LOITER":
+            return cmdr.TEMPORARILY_REJECTED
+        here = parts.flight.estimate().p_ned
+        n, e, d = telemetry.geodetic_to_ned(p[4], p[5], p[6])
+        target = [n if math.isfinite(p[4]) else here[0], e if math.isfinite(p[5]) else here[1],
+                  d if math.isfinite(p[6]) else here[2]]
+        parts.navigator.reposition(target, p[0] if math.isfinite(p[0]) and p[0] > 0 else None)
+        return cmdr.ACCEPTED
 
     def _takeoff(self, alt_amsl: float) -> int:
         parts = self.p

@@ -46,15 +46,22 @@ class Navigator:
         self.params = params
         self.g = gravity
         self.mc = is_multicopter
+        self._reposition = None
         self.reset("")
 
     def reset(self, mode: str) -> None:
         self.mode = mode
         self.hold_p = None
+        self.speed_mps = None          # a reposition's speed (else MPC_XY_CRUISE)
         self.hold_yaw = 0.0
         self.vel_int = np.zeros(3)
         self.rtl_phase = "climb"
         self.target = np.zeros(3)
+
+    def reposition(self, target_ned, speed_mps: float | None) -> None:
+        """DO_REPOSITION: Hold flies to target (NED, on the estimate) at speed_mps and holds there,
+        from the next step (a mode change to Hold, entered then, keeps it)."""
+        self._reposition = (np.array(target_ned, float), speed_mps)
 
     def idle(self) -> None:
         """Not flying (OFFBOARD, disarmed, crashed): forget the auto mode, so the next one is entered
@@ -90,6 +97,9 @@ class Navigator:
         yaw = float(frames.euler_frd_from_rot(R)[2])
         if nav != self.mode:
             self._enter(nav, p, yaw)
+        if self._reposition is not None and nav == "AUTO.LOITER":
+            self.hold_p, self.speed_mps = self._reposition
+            self._reposition = None
         if not self.mc:
             return -2.0 * s.omega_frd, 0.0, False
         hover = float(self.params["MPC_THR_HOVER"])
@@ -117,7 +127,7 @@ class Navigator:
             v_sp[2] = 1.5 if (home_ned[2] - p[2]) > 10.0 else land_v
         if nav == "AUTO.RTL":
             v_sp = self._rtl(p, home_ned, land_v)
-        xy_max = float(self.params["MPC_XY_CRUISE"])
+        xy_max = float(self.params["MPC_XY_CRUISE"]) if self.speed_mps is None else float(self.speed_mps)
         nh = float(np.linalg.norm(v_sp[:2]))
         if nh > xy_max:
             v_sp[:2] *= xy_max / nh

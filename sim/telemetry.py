@@ -52,6 +52,14 @@ def ned_to_geodetic(p_ned: np.ndarray) -> tuple[int, int, int]:
     return int(round(lat * 1e7)), int(round(lon * 1e7)), int(round((ALT0_M - p_ned[2]) * 1000))
 
 
+def geodetic_to_ned(lat_deg: float, lon_deg: float, alt_m: float) -> tuple[float, float, float]:
+    """The local NED point of a latitude, longitude (deg) and altitude AMSL (m): ned_to_geodetic's
+    inverse (NaN in, NaN out)."""
+    n = math.radians(lat_deg - LAT0_DEG) * EARTH_R
+    e = math.radians(lon_deg - LON0_DEG) * EARTH_R * math.cos(math.radians(LAT0_DEG))
+    return n, e, ALT0_M - alt_m
+
+
 class Schedule:
     """Stream intervals and next due times (simulated seconds) for one link."""
 

@@ -13,11 +13,12 @@ from offboard.mission.runner import Report
 from offboard.outcome import EXIT_CODES, Outcome
 from offboard.summary import FIELDS, SUMMARY_VERSION, FlightSummary, no_route, preflight_refused, start_failed
 
-# every key `offboard fly --summary` and the daemon's --log-dir write, as of summary_version 1
+# every key `offboard fly --summary` and the daemon's --log-dir write, as of summary_version 2
+# (2 = 1 + hold_point)
 TODAY_KEYS = [
     "V1_start", "backend", "certificate", "collisions", "crash", "envelope_ticks", "events", "exit_code",
     "final_error_m", "final_error_truth_m", "frame", "gains", "goal_map", "hold_confirmed",
-    "hover_thrust_believed", "link", "lockstep", "lockstep_spin", "log_t0_s", "lowest_height_m", "map",
+    "hold_point", "hover_thrust_believed", "link", "lockstep", "lockstep_spin", "log_t0_s", "lowest_height_m", "map",
     "max_rate_sent_radps", "max_tilt_deg", "method", "method_stats", "min_clearance", "nearest_obstacle",
     "obstacle_distance", "outcome", "preflight", "range_height", "rate_hz", "rate_saturated_ticks", "reached",
     "reason", "replans", "route", "route_flown", "safety_margin_from", "safety_margin_m", "scene", "sensing",

@@ -6,6 +6,7 @@ acknowledges DO_SET_MODE twice, so a mode is confirmed from the HEARTBEAT, never
 """
 from __future__ import annotations
 
+import math
 import os
 import select
 import struct
@@ -179,6 +180,7 @@ class MavlinkLink:
         self._trim_at, self._trim_counts = None, {}
         self._use_odometry = True                    # False: the budget asked the pair instead
         self.adapt_streams = True    # trim / ask more on a serial line (off in lockstep: rates follow the steps)
+        self.origin: tuple[float, float, float] | None = None   # GPS_GLOBAL_ORIGIN: lat, lon deg, alt m AMSL
 
     # -- connection -------------------------------------------------------------------------
     def open(self) -> "MavlinkLink":
@@ -320,6 +322,8 @@ class MavlinkLink:
                 self.state = self.state.updated(
                     range_down_m=msg.current_distance / 100.0, range_min_m=msg.min_distance / 100.0,
                     range_max_m=msg.max_distance / 100.0, t_range_wall=now, t_range_vehicle=msg.time_boot_ms / 1000.0)
+        elif kind == "GPS_GLOBAL_ORIGIN":        # EKF2's origin: where PX4's local NED frame is
+            self.origin = (msg.latitude * 1e-7, msg.longitude * 1e-7, msg.altitude * 1e-3)
         elif kind == "COMMAND_ACK":
             self.acks.append(Ack(now, int(msg.command), int(msg.result)))
             if (self._fallback_at is not None and msg.command == mavlink.MAV_CMD_SET_MESSAGE_INTERVAL
@@ -575,6 +579,24 @@ class MavlinkLink:
 
     def arm(self, arm: bool = True) -> None:
         self.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1.0 if arm else 0.0)
+
+    def request_origin(self) -> None:
+        """Ask for GPS_GLOBAL_ORIGIN (the frame `reposition` needs)."""
+        self.command_long(mavlink.MAV_CMD_REQUEST_MESSAGE, mavlink.MAVLINK_MSG_ID_GPS_GLOBAL_ORIGIN)
+
+    def reposition(self, p_ned, speed_mps: float) -> bool:
+        """PX4 Hold at a point: MAV_CMD_DO_REPOSITION with its change-mode flag, as COMMAND_INT
+        (lat/lon as 1e7 integers: COMMAND_LONG's float32 would place it ~0.4 m off), altitude and
+        yaw NaN (kept), at speed_mps. The point's north/east in PX4's local NED frame, through
+        EKF2's origin. False without an origin (nothing sent)."""
+        if self.origin is None or self._conn is None:
+            return False
+        lat, lon, _ = frames.ned_to_geodetic(p_ned, *self.origin)
+        self._mav.command_int_send(self.target_sysid, self.target_compid, mavlink.MAV_FRAME_GLOBAL,
+                                   mavlink.MAV_CMD_DO_REPOSITION, 0, 0, float(speed_mps),
+                                   float(mavlink.MAV_DO_REPOSITION_FLAGS_CHANGE_MODE), 0.0, math.nan,
+                                   int(round(lat * 1e7)), int(round(lon * 1e7)), math.nan)
+        return True
 
     def send_rates_thrust(self, omega_frd: np.ndarray, thrust: float, time_boot_ms: int) -> None:
         """SET_ATTITUDE_TARGET, body rates rad/s FRD + normalized thrust (setpoint.py made them safe)."""

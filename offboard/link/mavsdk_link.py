@@ -285,6 +285,16 @@ class MavsdkLink:
         else:
             raise LinkError(f"mode {name!r} is not available through MAVSDK's action API")
 
+    origin = None       # no GPS_GLOBAL_ORIGIN through MAVSDK's API here: a hand-over is a plain Hold
+
+    def request_origin(self) -> None:
+        """Nothing to ask: `reposition` is not offered through this backend."""
+
+    def reposition(self, p_ned, speed_mps: float) -> bool:
+        """Not offered (MAVSDK's goto_location wants an altitude AMSL the companion does not keep):
+        False, and the runner asks for a plain Hold."""
+        return False
+
     def arm(self, arm: bool = True) -> None:
         self._ack_when_done(MAV_CMD_COMPONENT_ARM_DISARM, self._action.arm() if arm else self._action.disarm())
 

@@ -350,7 +350,7 @@ def _summary(r, inp, a: FlyOptions, lockstep: bool, wall_s: float, link) -> dict
         "goal_map": [float(x) for x in inp.goal_map], "map": inp.map_path, "vehicle": inp.vehicle_path,
         "frame": inp.obstacle_map.frame, "scene": inp.scene,
         "gains": inp.gains_path, "hover_thrust_believed": a.hover_thrust or float(inp.vehicle.hover_thrust),
-        "V1_start": fin(r.V1_start), "hold_confirmed": r.hold_confirmed,
+        "V1_start": fin(r.V1_start), "hold_confirmed": r.hold_confirmed, "hold_point": r.hold_point,
         "thrust_sent": [fin(r.thrust_min_sent), fin(r.thrust_max_sent)],
         "max_rate_sent_radps": fin(r.max_rate_sent), "rate_saturated_ticks": r.rate_saturated_ticks,
         "envelope_ticks": r.envelope_ticks, "max_tilt_deg": fin(r.max_tilt_deg),

@@ -17,7 +17,7 @@ import numpy as np
 from mavlink_px4 import dialect as mv
 
 from .. import defaults
-from ..control import ControlLawError, InsideObstacleError
+from ..control import ControlLawError, InsideObstacleError, clearance
 from ..frames import tilt_deg
 from ..link.rangefinder import RangeHeight
 from ..outcome import Outcome
@@ -117,6 +117,7 @@ class Report:
     replans: int = 0
     V1_start: float | None = None
     hold_confirmed: bool | None = None
+    hold_point: dict | None = None       # an abort's Hold point back along the path (_safe_hold_point)
     events: list = field(default_factory=list)
 
 
@@ -161,6 +162,9 @@ class Mission:
         self._replan_job = None        # real time: the replan running on its thread
         self.face_travel = False       # turn the nose toward the subgoal (a forward-looking sensor)
         self.shown = None              # optional sense.px4out.ObstacleDistanceOut: what PX4 is shown
+        self._flown: list = []         # the path flown, every FLOWN_EVERY_S (a Hold point on an abort)
+        self._t_flown = -1e9
+        self._reposition_wall: float | None = None   # when a Hold point was asked (DO_REPOSITION), wall
 
     def state(self):
         """The vehicle's state as the mission uses it: the link's, with the height corrected by
@@ -209,16 +213,72 @@ class Mission:
         self.phase = DONE
 
     def _abort_with_hold(self, outcome: Outcome, reason: str, neutral: bool = True) -> None:
-        """Ask PX4 for Hold while still streaming, then finish once the HEARTBEAT shows it."""
+        """Ask PX4 for Hold while still streaming, then finish once the HEARTBEAT shows it. In the
+        air near a surface, Hold at a point back along the path flown (`_safe_hold_point`)."""
         self.log("abort", outcome=outcome.value, reason=reason)
         self._pending_outcome = (outcome, reason)
         self._neutral = neutral
-        self._request_hold()
+        self._request_hold(safe=outcome not in (Outcome.REFUSED, Outcome.CRASHED))
 
-    def _request_hold(self) -> None:
+    # Hold near a surface: PX4's Hold wanders (0.3-0.5 m in its estimate, with EKF2's drift 0.7-0.8 m
+    # in truth: docs/COMPANION.md); a hand-over 0.86 m from a trunk's surface met it in truth
+    # 3.5 s later on real PX4. So an abort in the air holds where the law's grown surfaces are
+    # HOLD_CLEAR_M away, if the path flown has such a point within HOLD_BACK_M, reached in a
+    # straight line that goes no deeper into them than the vehicle is now.
+    HOLD_CLEAR_M = 1.0        # beyond the grown surfaces (the margin already holds the estimate's error)
+    HOLD_BACK_M = 6.0         # how far back along the path flown
+    HOLD_SPEED_MPS = 1.0      # PX4's speed to it (DO_REPOSITION param1)
+    FLOWN_EVERY_S = 0.2
+    REPOSITION_WAIT_S = 1.0   # refused, or no answer by then (both clocks): plain Hold
+
+    def _request_hold(self, safe: bool = False) -> None:
         self._hold_requested = True
-        self.link.set_mode("AUTO.LOITER")
+        s = self.state()
+        target = self._safe_hold_point(s) if safe and self.phase in (CLIMB, FLY, AT_GOAL) else None
+        if target is not None and self.link.reposition(target, self.HOLD_SPEED_MPS):
+            p = self.map.to_map_frame(target)
+            self.report.hold_point = {"at_map": [round(float(x), 3) for x in p],
+                                      "from_m": round(_dist(target, s.p_ned), 3)}
+            self.log("hold_point", at_map=self.report.hold_point["at_map"], from_m=self.report.hold_point["from_m"])
+            self._reposition_wall = time.monotonic()
+        else:
+            self.link.set_mode("AUTO.LOITER")
         self._enter(EXIT_HOLD)
+
+    def _note_flown(self, s) -> None:
+        t = self.mission_t()
+        if s.has_position and self.phase in (CLIMB, FLY, AT_GOAL) and t - self._t_flown >= self.FLOWN_EVERY_S:
+            self._t_flown = t
+            self._flown.append(np.array(s.p_ned, float))
+            if len(self._flown) > 600:
+                del self._flown[:100]
+
+    def _safe_hold_point(self, s):
+        """The newest point of the path flown, within HOLD_BACK_M of path, HOLD_CLEAR_M clear of the
+        law's grown surfaces and reached in a straight line no deeper into them than here; else the
+        clearest such point if clearer than here by 0.3 m; None when here is clear enough already
+        (or nothing qualifies: then Hold here). Heights are kept (PX4 keeps its altitude)."""
+        if not s.has_position or not self._flown:
+            return None
+        obs, reach = self.ctl.obstacles, 2.0 * self.HOLD_CLEAR_M + 1.0
+        here = np.array(s.p_ned, float)
+        c_here = clearance.at(obs, here, reach)
+        if c_here >= self.HOLD_CLEAR_M:
+            return None
+        best, best_c, back, prev = None, c_here + 0.3, 0.0, here
+        for p in reversed(self._flown):
+            back += _dist(p, prev)
+            prev = p
+            if back > self.HOLD_BACK_M:
+                break
+            q = np.array([p[0], p[1], here[2]])
+            c = clearance.at(obs, q, reach)
+            if c < best_c or clearance.segment_clearance(obs, here, q, 0.05, reach) < min(c_here, 0.0) - 0.02:
+                continue
+            if c >= self.HOLD_CLEAR_M:
+                return q
+            best, best_c = q, c
+        return best
 
     @property
     def done(self) -> bool:
@@ -317,6 +377,7 @@ class Mission:
             msg = self.shown.message(self.clock.now(), self.map, s.p_ned)
             if msg is not None:
                 self.link.send_obstacle_distance(msg)
+        self._note_flown(s)
         if self._check_aborts(s, now_wall):
             return
         self._advance(s)
@@ -523,6 +584,14 @@ class Mission:
             if not cfg.hold_at_goal and self._in_phase_s() >= cfg.loiter_s:
                 self._leave_goal()
         elif self.phase == EXIT_HOLD:
+            refused = self._refusal(mv.MAV_CMD_DO_REPOSITION) if self._reposition_wall is not None else None
+            unanswered = (self._reposition_wall is not None and self._timed_out(self.REPOSITION_WAIT_S)
+                          and not self._acks_since(mv.MAV_CMD_DO_REPOSITION, self._phase_wall))
+            if s.mode == "OFFBOARD" and (refused is not None or unanswered):
+                self.log("hold_point_refused", result=refused)
+                self._reposition_wall = None
+                self.report.hold_point = None
+                self.link.set_mode("AUTO.LOITER")      # plain Hold, here
             if s.mode != "OFFBOARD" and s.t_heartbeat_wall >= self._phase_wall:
                 self.report.hold_confirmed = s.mode == "AUTO.LOITER"
                 self._finish(*self._pending_outcome)
@@ -624,6 +693,8 @@ class Mission:
             if s.landed_state == LANDED_ON_GROUND or (h is not None and h < LOW_START_M):
                 self.log("start_rejudged", height_m=None if h is None else round(h, 3))
                 self._choose_target(s)
+        if self.link.origin is None:
+            self.link.request_origin()   # EKF2's origin: where an abort's Hold point is (_request_hold)
         self._enter(CLIMB if self._needs_climb else FLY)
 
     def _choose_target(self, s) -> None:

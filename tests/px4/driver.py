@@ -20,6 +20,7 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from .forests import forest_around_home
@@ -27,7 +28,9 @@ from .rig import Gcs, Relay, Truth, free_udp_port, mavlink
 from .scenes import headon_around_home, scene_around_home
 
 ACTION_AFTER_FLY_S = 8.0      # takeover / kill / stale: this long after the companion enters `fly`
-OBSERVE_AFTER_S = {"forest": 6.0, "hover": 3.0, "takeover": 8.0, "kill": 14.0, "stale": 10.0, "mission": 12.0}
+OBSERVE_AFTER_S = {"forest": 6.0, "hover": 3.0, "takeover": 8.0, "kill": 14.0, "stale": 10.0, "mission": 12.0,
+                   "interrupt": 12.0}
+INTERRUPT_NEAR_M = 1.0        # interrupt: SIGINT when the estimate is this close to the start-goal midpoint
 MISSION_HEIGHT_M = {"rooms_doors": 1.8}
 MISSION_VIA = {   # from the start, (east, north) m: room 1, its door, room 2, the other door, room 3
     "rooms_doors": [(3.0, 0.0), (6.0, 3.5), (11.0, 0.0), (16.0, -3.5), (19.0, -2.0)],
@@ -142,7 +145,7 @@ def _takeoff_and_hold(gcs: Gcs, height_m: float, hold_s: float) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="tests.px4.driver")
     ap.add_argument("--case", required=True,
-                    choices=("forest", "takeover", "kill", "stale", "hover", "px4hold", "mission"))
+                    choices=("forest", "takeover", "kill", "stale", "hover", "px4hold", "mission", "interrupt"))
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--scene", default="forest",
                     help="forest (seeded, forests.py), headon (a trunk on a seeded straight line) or a bundled "
@@ -234,6 +237,15 @@ def main(argv=None) -> int:
                 companion.proc.send_signal(signal.SIGKILL)
             else:
                 relay.freeze_state = True
+        if a.case == "interrupt" and fly is not None:      # an operator's stop where the scene is tight
+            mid = 0.5 * (np.array(start[:2], float) + np.array(goal[:2], float))
+            t_end = time.monotonic() + 60.0
+            while time.monotonic() < t_end and companion.proc.poll() is None:
+                if gcs.estimate and np.hypot(*(np.array(gcs.estimate[-1][1:3]) - mid)) < INTERRUPT_NEAR_M:
+                    meta["t_action"] = time.time()
+                    companion.proc.send_signal(signal.SIGINT)
+                    break
+                time.sleep(0.02)
         rc = companion.finish(timeout_s=150.0)
         meta["t_companion_exit"] = time.time()
         meta["companion_rc"] = rc

@@ -168,3 +168,49 @@ def test_a_lockstep_keep_alive_heartbeat_shows_nothing_new_while_a_client_drives
     assert seen[first][1] >= 2000, seen                    # shown at the next whole second ...
     assert len(seen[:first]) >= 2, seen                    # ... after keep-alives that showed the old mode
     assert all(mode == "AUTO.LOITER" for mode, _ in seen[:first]), seen
+
+
+def test_do_reposition_takes_hold_to_the_point_at_the_speed_asked(start_sim, client_factory):
+    """MAV_CMD_DO_REPOSITION as PX4 v1.16 takes it (COMMAND_INT, global frame): without the
+    change-mode flag and not in Hold it is refused; with it, from OFFBOARD, the vehicle switches to
+    Hold, flies to the point at the speed asked and holds there, its altitude kept (NaN). The
+    point comes from sim.telemetry's projection, the one its GLOBAL_POSITION_INT uses."""
+    import numpy as np
+
+    from sim import telemetry
+
+    from lockstep import Lockstep
+    port = free_udp_port()
+    c = client_factory(f"udpin:127.0.0.1:{port}")
+    start_sim("--lockstep", "--airborne", "--start", "0", "0", "5", api_port=port)
+    c.wait_heartbeat()
+    ls = Lockstep(c)
+    pos = lambda: np.array([(m := ls.last["LOCAL_POSITION_NED"]).x, m.y, m.z])  # noqa: E731
+    ls.hold(1.0, thrust=0.49)
+    assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 0]
+    ls.hold(0.5, thrust=0.49)
+    p0 = pos()
+    target = p0 + np.array([-3.0, 2.0, 0.0])
+    lat, lon, _ = telemetry.ned_to_geodetic(target)
+
+    def reposition(flags):
+        c.drain()
+        c.m.mav.command_int_send(1, 1, 0, 192, 0, 0, 1.0, float(flags), 0.0, NaN, lat, lon, NaN)
+        a = c.recv("COMMAND_ACK", 3.0, cond=lambda m: m.command == 192)
+        assert a is not None
+        return a.result
+    assert reposition(0) == 1                    # TEMPORARILY_REJECTED: not in Hold, no flag
+    assert reposition(1) == 0
+    fastest, t, late = 0.0, 0.0, 0.0
+    while t < 12.0:
+        ls.hold(0.02)
+        t += 0.02
+        v = ls.last["LOCAL_POSITION_NED"]
+        fastest = max(fastest, float(np.hypot(v.vx, v.vy)))
+        if t > 8.0:
+            late = max(late, float(np.linalg.norm(pos()[:2] - target[:2])))
+    assert px4.mode_name(c.fresh("HEARTBEAT", 3).custom_mode) == "AUTO.LOITER"
+    # there and holding (the estimate's Hold wander, as PX4's: docs/SIMULATOR.md), 3.6 m from p0
+    assert late < 0.8, (late, pos(), target)
+    assert abs(pos()[2] - p0[2]) < 0.4
+    assert 0.7 < fastest < 1.3, fastest

@@ -25,6 +25,7 @@ from sim.flight import Flight  # noqa: E402
 from sim.handlers import HandlerParts, Handlers  # noqa: E402
 from sim.lockstep import MAX_LOCKSTEP_ADVANCE_S, Lockstep  # noqa: E402
 from sim.mission import MissionStore  # noqa: E402
+from sim.navigator import Navigator  # noqa: E402
 from sim.notices import Notices  # noqa: E402
 from sim.params import RATE_MAX_NAMES, Params  # noqa: E402
 from sim.profile import load_profile  # noqa: E402
@@ -261,7 +262,8 @@ def handled(links, peer):
     gate = Gate(log, notices.statustext)
     parts = HandlerParts(commander=c, flight=f, params=params, telemetry=tel, links=links, notices=notices,
                          mission=MissionStore(), log=log, obstacle_distance=ObstacleDistanceSeen(),
-                         on_setpoint=ls.on_setpoint, sender_ok=gate.sender_ok)
+                         navigator=Navigator(params, 9.81, True), on_setpoint=ls.on_setpoint,
+                         sender_ok=gate.sender_ok)
     return Handlers(parts), parts, ls, gate
 
 
