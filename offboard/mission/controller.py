@@ -107,9 +107,11 @@ class Controller:
         """Hold the current heading from now on."""
         self.yaw_ref_rad = yaw_of(quat_to_rot(q_wxyz))
 
-    def set_map(self, obstacle_map) -> None:
+    def set_map(self, obstacle_map, growth=None) -> None:
+        """A new map (the sensed one at each refit), every obstacle grown by the margin, or by
+        `growth` (one number per obstacle, clearances_ned's order: Mission._sensed_growth)."""
         self.map, self._growth, self._ground = obstacle_map, None, None
-        self.obstacles = inflated(obstacle_map, self.margin_m)
+        self.obstacles = inflated(obstacle_map, self.margin_m if growth is None else np.asarray(growth, float))
 
     def ground_z_ned(self) -> float | None:
         """The law's ground plane (NED z, m), the map's before the first fit_margin; None: none."""

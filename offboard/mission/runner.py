@@ -165,6 +165,8 @@ class Mission:
         self._flown: list = []         # the path flown, every FLOWN_EVERY_S (a Hold point on an abort)
         self._t_flown = -1e9
         self._reposition_wall: float | None = None   # when a Hold point was asked (DO_REPOSITION), wall
+        self._g_sensed = float(self.margin)   # the sensed objects' growth (_sensed_growth)
+        self._t_g_sensed = 0.0
 
     def state(self):
         """The vehicle's state as the mission uses it: the link's, with the height corrected by
@@ -391,7 +393,9 @@ class Mission:
         m = self.onboard.tick(s)
         if m is not None:
             self.map = m
-            self.ctl.set_map(m)
+            before = clearance.at(self.ctl.obstacles, s.p_ned, 1.0) if s.has_position else math.inf
+            self.ctl.set_map(m, self._sensed_growth(s, m))
+            self._give_way(s, m, before)
             if self.follower is not None:
                 self.follower.obs = self.ctl.obstacles
                 self._replan_if_blocked(s)
@@ -405,6 +409,67 @@ class Mission:
             if float(np.hypot(*d)) > (1e-6 if d is v else 1.0):
                 self.ctl.yaw_ref_rad = math.atan2(float(d[1]), float(d[0]))
             self.ctl.yaw_rate_max_radps = CAMERA_YAW_RATE_RADPS
+
+    # A sensed surface that moves in on the vehicle by a little (a trunk's returns moved by the
+    # estimate's heading error, a box's face refit a voxel nearer: the margin aborts of the
+    # sensing studies came 0.01-0.02 m inside) gives way: the sensed objects are grown less, the
+    # vehicle GIVE_WAY_SLACK_M outside them, so the law steers off instead of the flight ending.
+    # At most GIVE_WAY_MAX_M of the margin is given (and never to within 0.1 m of the radius):
+    # deeper, the margin abort as before. The growth comes back at GIVE_WAY_RECOVER_MPS as the
+    # vehicle leaves; it goes down only when a refit moves a surface in (never because the vehicle
+    # flew closer), so at worst a vehicle pressed on a sensed surface flies with the margin less
+    # GIVE_WAY_MAX_M. Sensing only: a map's obstacles keep the whole margin.
+    GIVE_WAY_SLACK_M = 0.1
+    GIVE_WAY_MAX_M = 0.15
+    GIVE_WAY_RECOVER_MPS = 0.2
+
+    def _sensed_growth(self, s, m):
+        """The sensed objects' growth for this refit, as it comes back (None: the margin, as for
+        every obstacle): GIVE_WAY_RECOVER_MPS, no nearer the vehicle than GIVE_WAY_SLACK_M (so
+        coming back never triggers `_give_way`)."""
+        g = self._g_sensed
+        n = self.onboard.n_sensed
+        t = self.mission_t()
+        dt, self._t_g_sensed = max(0.0, t - self._t_g_sensed), t
+        if g >= self.margin:
+            return None
+        d = float(np.min(m.clearances_ned(s.p_ned)[-n:])) if n and s.has_position else math.inf
+        # no nearer than the slack, in the law's distance (up to 0.05 m under the true one for a box)
+        self._g_sensed = min(self.margin, g + self.GIVE_WAY_RECOVER_MPS * dt, max(g, d - self.GIVE_WAY_SLACK_M - 0.05))
+        return None if self._g_sensed >= self.margin else self._growth_array(m, n)
+
+    def _give_way(self, s, m, before: float):
+        """After a refit that brought a grown surface in on the vehicle (the law's distance down
+        by more than 0.02 m from `before`, to below GIVE_WAY_SLACK_M: inside, or where its terms
+        go as 1/d and the rates saturate), give way, when the nearest true surface is a sensed
+        one and GIVE_WAY_MAX_M covers it: the new growth (set on the controller), or None (the
+        flight goes on as the law and the margin checks have it)."""
+        n = self.onboard.n_sensed
+        if not n or not s.has_position or self.phase not in (CLIMB, FLY, AT_GOAL):
+            return None
+        law = clearance.at(self.ctl.obstacles, s.p_ned, 1.0)
+        if law >= self.GIVE_WAY_SLACK_M or law > before - 0.02:
+            return None
+        c = m.clearances_ned(s.p_ned)
+        if len(c) > n and float(np.min(c[:-n])) <= float(np.min(c[-n:])):
+            return None                              # a map's obstacle is the nearer: no give
+        want = self._g_sensed + law - self.GIVE_WAY_SLACK_M
+        floor = max(float(self.ctl.vehicle.radius_m) + 0.1, self.margin - self.GIVE_WAY_MAX_M)
+        if want < floor:
+            return None
+        self._g_sensed = want
+        cnt = self.onboard.counts
+        cnt["give_way"] = cnt.get("give_way", 0) + 1
+        cnt["give_way_min_m"] = round(min(cnt.get("give_way_min_m", math.inf), want), 3)
+        self.log("give_way", growth_m=round(want, 3), law_m=round(law, 3), t_mission=round(self.mission_t(), 3))
+        g = self._growth_array(m, n)
+        self.ctl.set_map(m, g)
+        return g
+
+    def _growth_array(self, m, n: int) -> np.ndarray:
+        g = np.full(len(m.clearances_ned(np.zeros(3))), float(self.margin))
+        g[len(g) - n:] = self._g_sensed
+        return g
 
     SENSED_REPLAN_EVERY_S = 1.0   # at most one replan on what was sensed this often (mission time)
 
@@ -792,7 +857,9 @@ class Mission:
                 sp, V1, Vdot1 = tick.setpoint, tick.cmd.V1, tick.cmd.Vdot1
                 yaw, f_hat = tick.yaw_rad, tick.f_hat_ned
                 # the law's clearance is to the grown obstacles in range: add the margin back
-                clearance = tick.cmd.clearance + self.margin
+                # (a sensed surface given way to: the true distance, from the map)
+                clearance = (tick.cmd.clearance + self.margin if self._g_sensed >= self.margin
+                             else self.map.clearance_ned(s.p_ned))
                 if sp.sanitized:
                     self._abort_with_hold(Outcome.LAW_FAULT, "non-finite setpoint replaced")
                 if self.report.V1_start is None and self.phase in (CLIMB, FLY):
@@ -804,9 +871,10 @@ class Mission:
         if self.phase in (CLIMB, FLY, AT_GOAL):
             if clearance < self.report.min_clearance:
                 self.report.min_clearance = clearance
-            if clearance < self.margin and not self._hold_requested:
+            limit = min(self.margin, self._g_sensed)     # a sensed surface given way to: its growth
+            if clearance < limit and not self._hold_requested:
                 self._abort_with_hold(Outcome.CLEARANCE, f"clearance {clearance:.2f} m < safety margin "
-                                      f"{self.margin:.2f} m: {self._which(s)}")
+                                      f"{limit:.2f} m: {self._which(s)}")
             if self.phase == FLY or self.phase == AT_GOAL:
                 self.report.final_error_m = _dist(s.p_ned, self.goal_ned)
         elif self.phase == EXIT_HOLD and self.report.reached and s.has_position:

@@ -46,6 +46,7 @@ class OnboardMap:
         self.ground_z = None if gz is None else float(gz)
         self.counts["ground_returns"] = 0
         self._k_flat: int | None = None    # the grid layer the planar evidence is kept in (_z_flat)
+        self.n_sensed = 0              # objects of the last refit: the map's last n_sensed obstacles
 
     def _valid(self, origin: np.ndarray, p: np.ndarray, min_m: float) -> np.ndarray:
         """The returns that can be obstacles: finite, and at least max(MIN_RETURN_M, the sensor's
@@ -167,6 +168,7 @@ class OnboardMap:
         self.max_boxes = max(self.max_boxes, len(boxes))
         self.counts["updates"] += 1
         m = self.base
+        self.n_sensed = len(boxes)     # the last n_sensed of the map's obstacles (clearances_ned's order)
         if len(boxes):
             m = dataclasses.replace(m, prims=geo.PrimArrays.concat([m.prims, boxes]))
         self.update_ms.append(1e3 * (time.perf_counter() - w0))
