@@ -14,6 +14,12 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
+def _companion_clearance(f) -> float | None:
+    """Truth clearance while the companion flew (airborne, up to its exit)."""
+    m = f.airborne() & f.window(None, f.meta["t_companion_exit"])
+    return round(float(f.clearances()[m].min()), 3) if m.any() else None
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True)
@@ -35,6 +41,8 @@ def main(argv=None) -> int:
                 s = f.summary
                 row = {"sense": sense, "seed": seed, "outcome": s["outcome"], "time_to_goal_s": s["time_to_goal"],
                        "truth_min_clearance_m": doc["truth_min_clearance_m"], "radius_m": RADIUS_M,
+                       # the companion's own flight, up to its exit (the figure above includes PX4's Hold after it)
+                       "truth_min_clearance_companion_m": _companion_clearance(f),
                        "truth_lowest_height_m": doc["truth_lowest_height_m"], "truth_max_tilt_deg": doc["truth_max_tilt_deg"],
                        "rate_saturated_ticks": doc["rate_saturated_ticks"], "replans": s["sensing"].get("replans", 0),
                        "to_setpoint_ms_p50": s["sensing"].get("to_setpoint_ms_p50"),

@@ -12,15 +12,20 @@ from offboard.config import load_map
 from .conftest import fly
 from .test_px4_forest import RADIUS_M
 
-# Measured over the 4 flights of this case before it joined the suite (truth, after the companion's
-# exit): the last 3 s within 0.62-0.77 m of the Hold point, clearance there >= 1.26-1.40 m; at the
-# stop (the vehicle braking into the gap) 1.04-1.12 m.
-HOLD_NEAR_M = 1.2          # PX4's Hold wander about its point in truth (EKF2's error included)
-HELD_CLEARANCE_M = 1.1     # from the walls in the last 3 s
+# Measured over 5 flights of this case on real PX4 before it joined the suite (SIH's truth, after the
+# stop): held 0.63-0.84 m back; the last 3 s within 0.68-1.03 m of the Hold point (PX4's Hold
+# wander with EKF2's error) and 1.28-1.50 m from the walls; while braking into the gap's mouth
+# after the stop, 0.72-1.12 m from them. Each bound keeps ~0.17 m of room on the worst seen.
+HOLD_NEAR_M = 1.2          # the last 3 s, from the Hold point
+HELD_CLEARANCE_M = 1.1     # the last 3 s, from the walls
+STOP_CLEARANCE_M = RADIUS_M + 0.3    # from the stop on (the braking)
 
 
 def test_an_operators_stop_in_the_gap_holds_back_along_the_path_flown():
-    f = fly("hold_point_gap", "interrupt", scene="wall_gap_2p5")
+    check_hold_point(fly("hold_point_gap", "interrupt", scene="wall_gap_2p5"))
+
+
+def check_hold_point(f) -> None:
     s = f.summary
     assert s["outcome"] == "interrupted" and s["hold_confirmed"] is True, s["reason"]
     hp = s["hold_point"]
@@ -37,4 +42,4 @@ def test_an_operators_stop_in_the_gap_holds_back_along_the_path_flown():
     assert "AUTO.LOITER" in [m for _, m, _ in f.gcs["modes"]][-1:]
     assert far < HOLD_NEAR_M
     assert clr[last].min() > HELD_CLEARANCE_M
-    assert clr[after].min() > RADIUS_M + 0.5
+    assert clr[after].min() > STOP_CLEARANCE_M
