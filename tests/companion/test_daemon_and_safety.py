@@ -38,7 +38,9 @@ def test_daemon_goal_then_a_second_goal_mid_flight(tmp_path):
         d, addr = start_daemon(sim, "--lockstep")
         wait_status(addr, lambda s: s.get("phase") == "idle", 10)
         assert client(addr, "goto", -20, -4, 3)["ok"]       # 16 m: each status poll is a process start
-        st = wait_status(addr, lambda s: s.get("phase") == "fly" and s["distance_m"] < 14.0, 60)
+        # in flight toward it (any distance: lockstep flies as fast as the machine, a poll takes a
+        # process start, and a window of 2 m of progress was missed once on a loaded machine)
+        st = wait_status(addr, lambda s: s.get("phase") == "fly", 60)
         assert st["goal"] == [-20.0, -4.0, 3.0] and not st["reached"]
         assert client(addr, "goto", -20, -16, 3)["ok"]
         # reached = within pos_tol (0.5 m) below vel_tol for the dwell; the hover then settles: a

@@ -121,7 +121,8 @@ def test_sensed_map_replay_in_chromium(sensed, chromium_page):
              " return [d[T.sensedVox].x.length, d[T.sensedBox].x.length]; }")
     page.focus("#slider")
     page.keyboard.press("End")
-    page.wait_for_function(f"() => ({count})()[0] > 20", timeout=10_000)
+    # the planar sensor's map is one layer (docs/SENSING.md): ~10 voxels near the goal, 0 at the start
+    page.wait_for_function(f"() => ({count})()[0] > 5", timeout=10_000)
     vox_end, box_end = page.evaluate(count)
     last = int(rec["box_update"].max())
     sel = rec["box_update"] == last
