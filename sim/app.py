@@ -296,6 +296,7 @@ class Simulator:
                 "nonfinite_state": f.nonfinite_state, "events_sent": self.notices.events.count,
                 "wind": f.wind.describe() if f.wind is not None else None,
                 "sensing": self.sensing.summary() if self.sensing is not None else None,
+                "heading_offset_deg": round(math.degrees(getattr(f.estimator, "heading_offset_rad", 0.0)), 4),
                 "obstacle_distance": self.obstacle_distance.summary()}
 
     def warm_up(self) -> None:

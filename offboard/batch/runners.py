@@ -77,7 +77,7 @@ def parameter_columns(f: dict) -> dict:
     if f.get("sensing"):
         se = f["sensing"]
         row.update({"sense": se["sense"], "sense_prior_map": str(se["prior_map"]).lower(),
-                    "sensor_seed": int(se["seed"]),
+                    "sensor_seed": int(se["seed"]), "sense_heading": se.get("heading", "off"),
                     **{f"sensor_{k}": (float(se[k]) if se[k] is not None else None) for k in SENSING_AXES}})
     return row
 
@@ -90,7 +90,7 @@ def sensor_flags(se: dict | None, port: int) -> tuple[list, dict]:
     for k, (flag, _, _) in SENSING_AXES.items():
         if se[k] is not None:
             sim += [flag, f"{se[k]:.12g}"]
-    return sim, {"sense": se["sense"], "sensor_listen": port}
+    return sim, {"sense": se["sense"], "sensor_listen": port, "sensed_heading": se.get("heading", "estimate")}
 
 
 def scene_map(scene: dict, path_for_generated: str | None = None):
@@ -273,7 +273,9 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
             sensed = {"sense_replans": int(sg.get("replans", 0)), "sense_max_boxes": int(sg.get("max_boxes", 0)),
                       "sense_update_ms_p50": sg.get("update_ms_p50"), "sense_update_ms_p99": sg.get("update_ms_p99"),
                       "sense_dropped": int(st.get("bad", 0) + st.get("wrong_frame", 0) + st.get("out_of_order", 0)
-                                           + sg.get("no_pose", 0) + sg.get("rejected_points", 0))}
+                                           + sg.get("no_pose", 0) + sg.get("rejected_points", 0)),
+                      "sense_heading_correction_deg": (sg.get("heading") or {}).get("heading_correction_deg"),
+                      "est_heading_offset_deg": simsum.get("heading_offset_deg")}
         return {**sensed, "outcome": outcome, "reason": fly.get("reason", ""), "reached": bool(fly.reached) and not coll,
                 "time_to_goal_s": fly.time_to_goal, "min_clearance_m": truth_min, "collisions": coll,
                 "final_error_m": fly.final_error_m, "sim_time_s": simsum.get("sim_time_s"),

@@ -83,7 +83,8 @@ SENSES = ("map", "range", "depth", "both")     # map: the map given, no sensing 
 SENSING_AXES = {"noise": ("--sensor-noise", 0.0, 0.5), "dropout": ("--sensor-dropout", 0.0, 1.0),
                 "latency_ms": ("--sensor-latency-ms", 0.0, 2000.0), "fov_deg": ("--sensor-fov", 5.0, 360.0),
                 "rate_hz": ("--sensor-rate", 0.5, 200.0)}
-SENSING_KEYS = {"sense", "prior_map", "seed", *SENSING_AXES}
+HEADINGS = ("estimate", "off")     # the companion's --sensed-heading (docs/SENSING.md "Heading")
+SENSING_KEYS = {"sense", "prior_map", "seed", "heading", *SENSING_AXES}
 
 
 @dataclass(frozen=True)
@@ -417,7 +418,7 @@ def _methods(doc, path, runner, dist):
 
 def _sensing_cases(d, path, runner, key="sensing"):
     """The `sensing` axes (docs/SENSING.md, docs/BATCH.md): [None] when absent; else one
-    {sense, prior_map, seed, noise, dropout, latency_ms, fov_deg, rate_hz} per combination."""
+    {sense, prior_map, seed, heading, noise, dropout, latency_ms, fov_deg, rate_hz} per combination."""
     if d is None:
         return [None]
     if runner != "mavlink":
@@ -445,6 +446,13 @@ def _sensing_cases(d, path, runner, key="sensing"):
     seed = d.get("seed", "scene")
     if seed != "scene" and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         _err(path, f"{key}.seed", f"{seed!r}: expected 'scene' (the scene's seed) or an integer >= 0")
+    heads = d.get("heading", "estimate")
+    heads = heads if isinstance(heads, list) else [heads]
+    if not heads:
+        _err(path, f"{key}.heading", "empty grid: give at least one of " + ", ".join(HEADINGS))
+    for i, x in enumerate(heads):
+        if x not in HEADINGS:
+            _err(path, f"{key}.heading", f"{x!r}: expected one of {', '.join(HEADINGS)}")
     axes = []
     for k, (_, lo, hi) in SENSING_AXES.items():
         v = d.get(k, None)
@@ -460,9 +468,9 @@ def _sensing_cases(d, path, runner, key="sensing"):
         axes.append((k, [None if x is None else float(x) for x in vals]))
     out = []
     for sense in senses:
-        for vals in itertools.product(*[a[1] for a in axes]):
+        for head, vals in itertools.product(heads, itertools.product(*[a[1] for a in axes])):
             case = {"sense": sense, "prior_map": prior if sense != "map" else True, "seed": seed,
-                    **dict(zip([a[0] for a in axes], vals))}
+                    "heading": head if sense != "map" else "off", **dict(zip([a[0] for a in axes], vals))}
             if case not in out:
                 out.append(case)
     return out

@@ -217,6 +217,9 @@ FLY_ONLY = (  # `fly`'s own; `mission` drops the first four (PX4's mission items
     opt("sense", "str", "", "fly on what the vehicle's sensors see (docs/SENSING.md): a 72-bin planar range "
         "sensor, a forward depth camera, or both; the companion knows only --map in advance",
         choices=("range", "depth", "both"), absent="no sensing"),
+    opt("sensed_heading", "str", "", "with --sense: the estimate's heading error, estimated from how the "
+        "returns of the last seconds agree as the vehicle flies (docs/SENSING.md \"Heading\"), corrects where "
+        "they are placed; off: placed with the estimate's heading", "estimate", choices=("estimate", "off")),
     opt("world", "str", "", "with --sense and the bundled simulator: the world its sensors see",
         absent="the scenario's map, or --map"),
     opt("sensor_clock", "str", "", "with --sense: the clock the sensors stamp captures with: the vehicle's "

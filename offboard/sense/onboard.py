@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from .. import geometry as geo
-from . import fitkern, objects, points as pts
+from . import fitkern, heading as hdg, objects, points as pts
 from .voxmap import VoxelMap
 
 GROUND_BAND_M = 0.25     # returns this close to the known ground are the ground (the map has it already)
@@ -20,7 +20,8 @@ MIN_RETURN_M = 0.2       # a return nearer the sensor than this (or its own mini
 
 class OnboardMap:
     def __init__(self, stream, base_map, voxel_m: float = 0.2, radius_m: float = 6.0, every_s: float = 0.5,
-                 extrude: bool = False, band_m: float = 3.0, host_clock: bool = False, see_through: bool = True):
+                 extrude: bool = False, band_m: float = 3.0, host_clock: bool = False, see_through: bool = True,
+                 heading: hdg.HeadingCorrection | None = None):
         self.stream, self.base = stream, base_map
         self.vox = VoxelMap(voxel_m)
         VoxelMap.warm_up()
@@ -47,6 +48,9 @@ class OnboardMap:
         self.counts["ground_returns"] = 0
         self._k_flat: int | None = None    # the grid layer the planar evidence is kept in (_z_flat)
         self.n_sensed = 0              # objects of the last refit: the map's last n_sensed obstacles
+        self.heading = heading         # the estimate's heading error from the returns (heading.py), or None
+        if heading is not None:
+            hdg.warm_up()
 
     def _valid(self, origin: np.ndarray, p: np.ndarray, min_m: float) -> np.ndarray:
         """The returns that can be obstacles: finite, and at least max(MIN_RETURN_M, the sensor's
@@ -105,11 +109,12 @@ class OnboardMap:
             self._k_flat = int(v.o[2] + v.shape[2] // 2)
         return (self._k_flat + 0.5) * v.h
 
-    def _off_ground(self, p: np.ndarray) -> np.ndarray:
+    def _off_ground(self, p: np.ndarray, count: bool = True) -> np.ndarray:
         if self.ground_z is None or not len(p):
             return p
         keep = p[:, 2] < self.ground_z - GROUND_BAND_M
-        self.counts["ground_returns"] += int((~keep).sum())
+        if count:
+            self.counts["ground_returns"] += int((~keep).sum())
         return p[keep]
 
     def tick(self, s):
@@ -129,9 +134,14 @@ class OnboardMap:
                 self.counts["no_pose"] += 1
                 continue
             tv = self.poses.vehicle_time(x.t_s)     # the map keeps vehicle time
+            d_rad = 0.0 if self.heading is None else self.heading.d_rad
+            if d_rad:                   # the heading the returns say (heading.py): rotated about the sensor
+                pose = (pose[0], hdg.rot_z(d_rad) @ pose[1])
             if kind == "depth":
                 self.camera_hfov_rad = 2.0 * math.atan(0.5 * x.depth_mm.shape[1] / x.fx)
                 p_hit = self._valid(pose[0], pts.depth_points(x, *pose), x.min_m)
+                if self.heading is not None:
+                    self.heading.add(tv, pose[0], self._off_ground(p_hit, count=False), d_rad)
                 self.vox.carve(pose[0], p_hit, tv, stop_short_m=self.vox.h)
                 self.vox.insert(self._off_ground(p_hit), tv)
                 self._see_through(x, pose, tv)
@@ -142,12 +152,16 @@ class OnboardMap:
                 hits = self._valid(origin, hits, x.min_m)
                 free = self._valid(origin, free, x.min_m)
                 found = self._off_ground(hits)
+                if self.heading is not None:
+                    self.heading.add(tv, origin, found, d_rad, planar=True)
                 if self.extrude:        # one height seen: its evidence is 2-D (_flat)
                     origin, hits, free, found = self._flat(origin, hits, free, found)
                 self.vox.carve(origin, np.vstack([hits, free]), tv, stop_short_m=self.vox.h)
                 self.vox.insert(found, tv)
                 self.counts["scans"] += 1
                 fresh += 1
+        if self.heading is not None and fresh:
+            self.heading.update(t)
         # the law's map is refit in the tick new returns arrive (so a frame reaches the setpoint
         # of the tick that read it), and at least every `every_s` (decay, the vehicle's moves)
         if not fresh and t < self._t_next:
@@ -164,7 +178,8 @@ class OnboardMap:
         boxes = objects.fit(keys, self.vox.h, self.ground_z, extrude=self.extrude,
                             top_z_ned=float(s.p_ned[2]) - self.band_m, bottom_z_ned=float(s.p_ned[2]) + self.band_m)
         if self.keep_history:
-            self.history.append((t, np.array(s.p_ned, float), (keys + 0.5) * self.vox.h, boxes, self.t_mission))
+            self.history.append((t, np.array(s.p_ned, float), (keys + 0.5) * self.vox.h, boxes, self.t_mission,
+                                 0.0 if self.heading is None else self.heading.d_rad))
         self.max_boxes = max(self.max_boxes, len(boxes))
         self.counts["updates"] += 1
         m = self.base
@@ -179,7 +194,8 @@ class OnboardMap:
         time, t_mission (U,) the log's t, p_ned (U, 3), voxels (V, 3) NED with voxel_update (V,),
         boxes' centre (B, 3), axes (B, 3, 3), half (B, 3), rounding radius (B,) (an upright
         capsule: half 0 across, docs/SENSING.md) with box_update (B,): what the law flew on,
-        update by update."""
+        update by update; heading_correction_rad (U,): the heading correction the returns were
+        placed with (heading.py; 0 without it)."""
         from ..atomic import write_binary_atomic
         H = self.history
         t = np.array([h[0] for h in H], float)
@@ -195,11 +211,13 @@ class OnboardMap:
         write_binary_atomic(path, lambda fh: np.savez_compressed(
             fh, t=t, t_mission=np.array([h[4] for h in H], float), p_ned=p, voxels=vox.astype(np.float32),
             voxel_update=vu.astype(np.int32), box_center=bc, box_axes=ba, box_half=bh, box_radius=br,
-            box_update=bu.astype(np.int32), voxel_m=np.float64(self.vox.h)))
+            box_update=bu.astype(np.int32), voxel_m=np.float64(self.vox.h),
+            heading_correction_rad=np.array([h[5] for h in H], float)))
 
     def summary(self) -> dict:
         u = np.array(self.update_ms) if self.update_ms else np.zeros(1)
         return {**self.counts, "stream": dict(self.stream.counts), "voxels": self.vox.count,
+                **({} if self.heading is None else {"heading": self.heading.summary()}),
                 "outside_window": self.vox.outside,
                 "max_boxes": self.max_boxes, "update_ms_p50": round(float(np.median(u)), 3),
                 "update_ms_p99": round(float(np.percentile(u, 99)), 3),
