@@ -103,10 +103,10 @@ def test_takeoff_then_hold(start_sim, client_factory):
 
 
 
-def test_hold_after_offboard_holds_where_entered_not_at_the_airborne_start(start_sim, client_factory):
-    """Regression (issue 5's lossy-forest collisions): after an --airborne start (Hold at the start),
-    an OFFBOARD flight and then Hold, the navigator kept its old Hold point and integral and flew
-    back to the start (through the trees). Hold must hold where it is entered."""
+
+def _airborne_in_offboard(start_sim, client_factory):
+    """(client, Lockstep, position NED getter) of a lockstep simulator started airborne at 5 m up,
+    1 s of hover thrust streamed and OFFBOARD acknowledged."""
     import numpy as np
 
     from lockstep import Lockstep
@@ -118,6 +118,15 @@ def test_hold_after_offboard_holds_where_entered_not_at_the_airborne_start(start
     pos = lambda: np.array([(m := ls.last["LOCAL_POSITION_NED"]).x, m.y, m.z])  # noqa: E731
     ls.hold(1.0, thrust=0.49)
     assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 0]
+    return c, ls, pos
+
+def test_hold_after_offboard_holds_where_entered_not_at_the_airborne_start(start_sim, client_factory):
+    """Regression (issue 5's lossy-forest collisions): after an --airborne start (Hold at the start),
+    an OFFBOARD flight and then Hold, the navigator kept its old Hold point and integral and flew
+    back to the start (through the trees). Hold must hold where it is entered."""
+    import numpy as np
+
+    c, ls, pos = _airborne_in_offboard(start_sim, client_factory)
     ls.hold(0.5, thrust=0.49, q=0.3)      # pitch up: accelerates to -x
     ls.hold(0.5, thrust=0.49, q=-0.3)     # level again
     ls.hold(1.5, thrust=0.7)              # climb
@@ -179,15 +188,7 @@ def test_do_reposition_takes_hold_to_the_point_at_the_speed_asked(start_sim, cli
 
     from sim import telemetry
 
-    from lockstep import Lockstep
-    port = free_udp_port()
-    c = client_factory(f"udpin:127.0.0.1:{port}")
-    start_sim("--lockstep", "--airborne", "--start", "0", "0", "5", api_port=port)
-    c.wait_heartbeat()
-    ls = Lockstep(c)
-    pos = lambda: np.array([(m := ls.last["LOCAL_POSITION_NED"]).x, m.y, m.z])  # noqa: E731
-    ls.hold(1.0, thrust=0.49)
-    assert c.command(SET_MODE, *px4.do_set_mode_params("OFFBOARD"), acks=2) == [0, 0]
+    c, ls, pos = _airborne_in_offboard(start_sim, client_factory)
     ls.hold(0.5, thrust=0.49)
     p0 = pos()
     target = p0 + np.array([-3.0, 2.0, 0.0])
