@@ -275,7 +275,8 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
                       "sense_dropped": int(st.get("bad", 0) + st.get("wrong_frame", 0) + st.get("out_of_order", 0)
                                            + sg.get("no_pose", 0) + sg.get("rejected_points", 0)),
                       "sense_heading_correction_deg": (sg.get("heading") or {}).get("heading_correction_deg"),
-                      "est_heading_offset_deg": simsum.get("heading_offset_deg")}
+                      "est_heading_offset_deg": simsum.get("heading_offset_deg"),
+                      **_heading_residual(log_path, truth, log_path.with_suffix(".sensed.npz"))}
         return {**sensed, "outcome": outcome, "reason": fly.get("reason", ""), "reached": bool(fly.reached) and not coll,
                 "time_to_goal_s": fly.time_to_goal, "min_clearance_m": truth_min, "collisions": coll,
                 "final_error_m": fly.final_error_m, "sim_time_s": simsum.get("sim_time_s"),
@@ -284,6 +285,42 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
         if sim is not None:
             sim.stop()
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _yaw(q: np.ndarray) -> np.ndarray:
+    w, x, y, z = q.T
+    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def _heading_residual(log_path: Path, truth_path: Path, sensed_path: Path) -> dict:
+    """The estimate's heading error against the simulator's truth over the flight's ticks, rms
+    (`heading_error_rms_deg`), and what is left of it with the on-board map's correction
+    (`heading_residual_rms_deg`: correction + error, over the ticks after its first estimate;
+    None before one). Diagnostics of docs/SENSING.md "Heading"; {} when a file is missing."""
+    try:
+        with open(log_path, newline="") as fh:
+            lg = np.array([[float(r["t"]), float(r["qw"]), float(r["qx"]), float(r["qy"]), float(r["qz"])]
+                           for r in csv.DictReader(fh) if r.get("qw") not in (None, "", "nan")])
+        with open(truth_path, newline="") as fh:
+            tr = np.array([[float(r["t_s"]), float(r["qw"]), float(r["qx"]), float(r["qy"]), float(r["qz"])]
+                           for r in csv.DictReader(fh)])
+        rec = np.load(sensed_path)
+        t_u, d_u = np.asarray(rec["t_mission"], float), np.asarray(rec["heading_correction_rad"], float)
+    except (OSError, KeyError, ValueError):
+        return {}
+    if not len(lg) or not len(tr):
+        return {}
+    err = np.angle(np.exp(1j * (_yaw(lg[:, 1:]) - np.interp(lg[:, 0], tr[:, 0], np.unwrap(_yaw(tr[:, 1:]))))))
+    out = {"heading_error_rms_deg": round(float(np.degrees(np.sqrt(np.mean(err ** 2)))), 3),
+           "heading_residual_rms_deg": None}
+    on = np.flatnonzero(d_u != 0.0)
+    if len(on):
+        i = np.searchsorted(t_u, lg[:, 0], side="right") - 1          # the update in force at each tick
+        ok = i >= on[0]
+        if ok.any():
+            res = err[ok] + d_u[i[ok]]
+            out["heading_residual_rms_deg"] = round(float(np.degrees(np.sqrt(np.mean(res ** 2)))), 3)
+    return out
 
 
 def _truth_min_clearance(path: Path, radius: float):

@@ -5,7 +5,9 @@ rotated by e about the sensor, while the position (GNSS-aided) is not: a static 
 across the map by about sin(e) per metre flown (on real PX4 SIH, EKF2's heading is off SIH's truth
 by 6.4 deg rms from boot to boot, 8-10 deg in many). The correction d that makes the last
 `window_s` of captures agree best, each rotated by d about its own sensor origin, is -e: the
-flown displacement observes it. No motion, or nothing seen: no evidence, d kept.
+flown displacement observes it (one capture kept per `min_step_m` of it). No motion, or nothing
+seen: no evidence, d kept. Each estimate moves d by `smoothing` of the way, scaled down while the
+window's origins span less than `full_baseline_m`.
 
 Agreement: the number of pairs of horizontal returns within a cell of `cell_m` (the sum of the
 squared counts over two grids offset by half a cell), over candidates d every `coarse_deg` within
@@ -63,23 +65,25 @@ class HeadingCorrection:
     """d_rad: the heading correction to apply to the estimate's attitude before placing returns
     (R_ned_frd_corrected = rot_z(d_rad) @ R_ned_frd)."""
 
-    def __init__(self, window_s: float = 4.0, every_s: float = 0.5, span_deg: float = 25.0,
+    def __init__(self, window_s: float = 6.0, every_s: float = 0.5, span_deg: float = 25.0,
                  coarse_deg: float = 1.0, step_deg: float = 0.25, cell_m: float = 0.1, band_m: float = 0.6,
                  range_m: tuple = (0.3, 8.0), max_points: int = 96, max_total: int = 2400,
-                 min_baseline_m: float = 1.5, min_points: int = 150, min_gain: float = 0.03,
-                 smoothing: float = 0.5):
+                 min_baseline_m: float = 2.0, full_baseline_m: float = 4.0, min_step_m: float = 0.2,
+                 min_points: int = 150, min_gain: float = 0.03, smoothing: float = 0.5):
         self.window_s, self.every_s = float(window_s), float(every_s)
         self.coarse = np.radians(np.arange(-span_deg, span_deg + 0.5 * coarse_deg, coarse_deg))
         self.fine = np.radians(np.arange(-coarse_deg, coarse_deg + 0.5 * step_deg, step_deg))
         self.span_rad = math.radians(span_deg)
         self.cell_m, self.band_m, self.range_m = float(cell_m), float(band_m), range_m
         self.max_points, self.max_total = int(max_points), int(max_total)
-        self.min_baseline_m, self.min_points = float(min_baseline_m), int(min_points)
+        self.min_baseline_m, self.full_baseline_m = float(min_baseline_m), float(full_baseline_m)
+        self.min_step_m, self.min_points = float(min_step_m), int(min_points)
         self.min_gain, self.smoothing = float(min_gain), float(smoothing)
         self.d_rad = 0.0
         self._buf: deque = deque()     # (t, origin NE (2,), returns relative to it, uncorrected (M, 2))
         self._t_next = -math.inf
-        self.counts = {"estimates": 0, "no_baseline": 0, "too_few": 0, "flat": 0}
+        self.counts = {"estimates": 0, "no_baseline": 0, "too_few": 0, "flat": 0, "same_place": 0}
+        self._baseline = 0.0
         self.history: list = []        # (t, best d this update (rad) or nan, d_rad after)
 
     def add(self, t_s: float, origin_ned: np.ndarray, hits_ned: np.ndarray, d_used_rad: float = 0.0,
@@ -95,7 +99,13 @@ class HeadingCorrection:
         if len(rel) > self.max_points:
             rel = rel[np.linspace(0, len(rel) - 1, self.max_points).astype(int)]
         t = float(t_s)
-        self._buf.append((t, np.array(origin_ned[:2], float), rel))
+        o = np.array(origin_ned[:2], float)
+        # one capture per place: hovering adds nothing the last capture there did not see, and
+        # would outweigh the captures that observe the rotation (those from apart)
+        if self._buf and float(np.hypot(*(o - self._buf[-1][1]))) < self.min_step_m:
+            self.counts["same_place"] += 1
+        else:
+            self._buf.append((t, o, rel))
         while self._buf and self._buf[0][0] < t - self.window_s:
             self._buf.popleft()
 
@@ -106,8 +116,9 @@ class HeadingCorrection:
             return self.d_rad
         self._t_next = t + self.every_s
         best = self.estimate()
-        if best is not None:
-            self.d_rad += self.smoothing * (best - self.d_rad)
+        if best is not None:          # a longer baseline observes the rotation better: a larger step
+            w = self.smoothing * min(1.0, self._baseline / self.full_baseline_m)
+            self.d_rad += w * (best - self.d_rad)
             self.counts["estimates"] += 1
         self.history.append((t, math.nan if best is None else best, self.d_rad))
         return self.d_rad
@@ -119,7 +130,8 @@ class HeadingCorrection:
             self.counts["too_few"] += 1
             return None
         o = np.array([c[1] for c in caps])
-        if float(np.hypot(*(o.max(0) - o.min(0)))) < self.min_baseline_m:
+        self._baseline = float(np.hypot(*(o.max(0) - o.min(0))))
+        if self._baseline < self.min_baseline_m:
             self.counts["no_baseline"] += 1
             return None
         rel = np.concatenate([c[2] for c in caps])
