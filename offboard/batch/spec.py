@@ -447,7 +447,8 @@ def _sensing_cases(d, path, runner, key="sensing"):
     if seed != "scene" and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         _err(path, f"{key}.seed", f"{seed!r}: expected 'scene' (the scene's seed) or an integer >= 0")
     heads = d.get("heading", "estimate")
-    heads = heads if isinstance(heads, list) else [heads]
+    # YAML 1.1 reads a bare `off` as false: taken as "off" (true is no heading mode: refused)
+    heads = ["off" if x is False else x for x in (heads if isinstance(heads, list) else [heads])]
     if not heads:
         _err(path, f"{key}.heading", "empty grid: give at least one of " + ", ".join(HEADINGS))
     for i, x in enumerate(heads):
@@ -460,11 +461,11 @@ def _sensing_cases(d, path, runner, key="sensing"):
         if not vals:
             _err(path, f"{key}.{k}", "empty grid: give at least one value (null: the sensor's default)")
         for i, x in enumerate(vals):
-            key = f"{key}.{k}[{i}]" if isinstance(v, list) else f"{key}.{k}"
+            where = f"{key}.{k}[{i}]" if isinstance(v, list) else f"{key}.{k}"
             if x is None:
                 continue
             if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)) or not lo <= x <= hi:
-                _err(path, key, f"{x!r}: expected a number within {lo:g}..{hi:g} (or null: the sensor's default)")
+                _err(path, where, f"{x!r}: expected a number within {lo:g}..{hi:g} (or null: the sensor's default)")
         axes.append((k, [None if x is None else float(x) for x in vals]))
     out = []
     for sense in senses:
