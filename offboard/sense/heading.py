@@ -7,12 +7,17 @@ by 6.4 deg rms from boot to boot, 8-10 deg in many). The correction d that makes
 `window_s` of captures agree best, each rotated by d about its own sensor origin, is -e: the
 flown displacement observes it (one capture kept per `min_step_m` of it). No motion, or nothing
 seen: no evidence, d kept. Each estimate moves d by `smoothing` of the way, scaled down while the
-window's origins span less than `full_baseline_m`.
+window's origins span less than `full_baseline_m` and while its peak stands less than
+`min_gain + full_gain` above the median.
 
 Agreement: the number of pairs of horizontal returns within a cell of `cell_m` (the sum of the
 squared counts over two grids offset by half a cell), over candidates d every `coarse_deg` within
 `span_deg` of 0, then every `step_deg` within `coarse_deg` of the best, refined by a parabola
-through the best three. Pure: no clock, no I/O.
+through the best three. Evidence only where the world constrains it: the best coarse candidate
+must stand `min_gain` (50 %) above the candidates' median and not at the span's end. Trunks and
+posts give 2.1-2.8 times the median in a forest; a wall approached head on gives nothing (a
+rotation about the sensor slides it along itself), 1.08-1.14, and its noise had walked the
+correction to the span's end while the vehicle stalled before it. Pure: no clock, no I/O.
 """
 from __future__ import annotations
 
@@ -69,7 +74,7 @@ class HeadingCorrection:
                  coarse_deg: float = 1.0, step_deg: float = 0.25, cell_m: float = 0.1, band_m: float = 0.6,
                  range_m: tuple = (0.3, 8.0), max_points: int = 96, max_total: int = 2400,
                  min_baseline_m: float = 2.0, full_baseline_m: float = 4.0, min_step_m: float = 0.2,
-                 min_points: int = 150, min_gain: float = 0.03, smoothing: float = 0.5):
+                 min_points: int = 150, min_gain: float = 0.5, full_gain: float = 0.5, smoothing: float = 0.5):
         self.window_s, self.every_s = float(window_s), float(every_s)
         self.coarse = np.radians(np.arange(-span_deg, span_deg + 0.5 * coarse_deg, coarse_deg))
         self.fine = np.radians(np.arange(-coarse_deg, coarse_deg + 0.5 * step_deg, step_deg))
@@ -78,12 +83,15 @@ class HeadingCorrection:
         self.max_points, self.max_total = int(max_points), int(max_total)
         self.min_baseline_m, self.full_baseline_m = float(min_baseline_m), float(full_baseline_m)
         self.min_step_m, self.min_points = float(min_step_m), int(min_points)
-        self.min_gain, self.smoothing = float(min_gain), float(smoothing)
+        self.min_gain, self.full_gain, self.smoothing = float(min_gain), float(full_gain), float(smoothing)
         self.d_rad = 0.0
         self._buf: deque = deque()     # (t, origin NE (2,), returns relative to it, uncorrected (M, 2))
         self._t_next = -math.inf
-        self.counts = {"estimates": 0, "no_baseline": 0, "too_few": 0, "flat": 0, "same_place": 0}
+        self.counts = {"estimates": 0, "no_baseline": 0, "too_few": 0, "flat": 0, "same_place": 0, "edge": 0}
+        self._added = 0                # captures kept; an estimate needs one since the last
+        self._added_at_estimate = -1
         self._baseline = 0.0
+        self._ratio = 0.0
         self.history: list = []        # (t, best d this update (rad) or nan, d_rad after)
 
     def add(self, t_s: float, origin_ned: np.ndarray, hits_ned: np.ndarray, d_used_rad: float = 0.0,
@@ -106,6 +114,7 @@ class HeadingCorrection:
             self.counts["same_place"] += 1
         else:
             self._buf.append((t, o, rel))
+            self._added += 1
         while self._buf and self._buf[0][0] < t - self.window_s:
             self._buf.popleft()
 
@@ -115,9 +124,13 @@ class HeadingCorrection:
         if t < self._t_next:
             return self.d_rad
         self._t_next = t + self.every_s
+        if self._added == self._added_at_estimate:   # the same window again (hovering): nothing new
+            return self.d_rad
+        self._added_at_estimate = self._added
         best = self.estimate()
-        if best is not None:          # a longer baseline observes the rotation better: a larger step
-            w = self.smoothing * min(1.0, self._baseline / self.full_baseline_m)
+        if best is not None:          # a longer baseline and a clearer peak: a larger step
+            w = self.smoothing * min(1.0, self._baseline / self.full_baseline_m) \
+                * min(1.0, (self._ratio - 1.0 - self.min_gain) / self.full_gain)
             self.d_rad += w * (best - self.d_rad)
             self.counts["estimates"] += 1
         self.history.append((t, math.nan if best is None else best, self.d_rad))
@@ -144,8 +157,12 @@ class HeadingCorrection:
             rel, org = rel[i], org[i]
         score = self._scores(self.coarse, org, rel)
         k = int(np.argmax(score))
-        if score[k] < (1.0 + self.min_gain) * float(np.median(score)):   # nothing stands out: no evidence
+        self._ratio = float(score[k]) / max(float(np.median(score)), 1e-9)
+        if self._ratio < 1.0 + self.min_gain:      # nothing stands out: no evidence
             self.counts["flat"] += 1
+            return None
+        if k in (0, len(score) - 1):        # still rising at the span's end: not a peak
+            self.counts["edge"] += 1
             return None
         cands = self.coarse[k] + self.fine
         score = self._scores(cands, org, rel)
