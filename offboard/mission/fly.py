@@ -84,6 +84,11 @@ def run_fly(a: FlyOptions, log, labels: list | None = None) -> int:
     frame = inp.obstacle_map.frame
     goal_ned = inp.obstacle_map.from_map_frame(inp.goal_map)
     start_ned = inp.obstacle_map.from_map_frame(inp.start_map) if inp.start_map is not None else None
+    if a.sense == "range":          # a planar sensor sees one height: nothing above it is known
+        from ..sense.unseen import with_unseen_ceiling
+        inp.obstacle_map = with_unseen_ceiling(
+            inp.obstacle_map, [start_ned, goal_ned, *(inp.obstacle_map.from_map_frame(np.array(w, float))
+                                                      for w in inp.via)])
     margin, how = margin_parts(a, inp.vehicle)
     if not a.quiet:
         print(f"offboard fly: safety margin {margin:.2f} m ({how})", file=sys.stderr)
