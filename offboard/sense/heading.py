@@ -7,14 +7,15 @@ by 6.4 deg rms from boot to boot, 8-10 deg in many). The correction d that makes
 `window_s` of captures agree best, each rotated by d about its own sensor origin, is -e: the
 flown displacement observes it (one capture kept per `min_step_m` of it). No motion, or nothing
 seen: no evidence, d kept. Each estimate moves d by `smoothing` of the way, scaled down while the
-window's origins span less than `full_baseline_m` and while its peak stands less than
-`min_gain + full_gain` above the median.
+window's origins span less than `full_baseline_m` (and, with `full_gain` > 0, while its peak
+stands less than `min_gain + full_gain` above the median: off by default, it slowed the depth
+camera's convergence: 6 of 60 boots failed with it, 1 of 61 without).
 
 Agreement: the number of pairs of horizontal returns within a cell of `cell_m` (the sum of the
 squared counts over two grids offset by half a cell), over candidates d every `coarse_deg` within
 `span_deg` of 0, then every `step_deg` within `coarse_deg` of the best, refined by a parabola
 through the best three. Evidence only where the world constrains it: the best coarse candidate
-must stand `min_gain` (50 %) above the candidates' median and not at the span's end. Trunks and
+must stand `min_gain` (25 %) above the candidates' median and not at the span's end. Trunks and
 posts give 2.1-2.8 times the median in a forest; a wall approached head on gives nothing (a
 rotation about the sensor slides it along itself), 1.08-1.14, and its noise had walked the
 correction to the span's end while the vehicle stalled before it. Pure: no clock, no I/O.
@@ -74,7 +75,7 @@ class HeadingCorrection:
                  coarse_deg: float = 1.0, step_deg: float = 0.25, cell_m: float = 0.1, band_m: float = 0.6,
                  range_m: tuple = (0.3, 8.0), max_points: int = 96, max_total: int = 2400,
                  min_baseline_m: float = 2.0, full_baseline_m: float = 4.0, min_step_m: float = 0.2,
-                 min_points: int = 150, min_gain: float = 0.5, full_gain: float = 0.5, smoothing: float = 0.5):
+                 min_points: int = 150, min_gain: float = 0.25, full_gain: float = 0.0, smoothing: float = 0.5):
         self.window_s, self.every_s = float(window_s), float(every_s)
         self.coarse = np.radians(np.arange(-span_deg, span_deg + 0.5 * coarse_deg, coarse_deg))
         self.fine = np.radians(np.arange(-coarse_deg, coarse_deg + 0.5 * step_deg, step_deg))
@@ -129,8 +130,9 @@ class HeadingCorrection:
         self._added_at_estimate = self._added
         best = self.estimate()
         if best is not None:          # a longer baseline and a clearer peak: a larger step
-            w = self.smoothing * min(1.0, self._baseline / self.full_baseline_m) \
-                * min(1.0, (self._ratio - 1.0 - self.min_gain) / self.full_gain)
+            w = self.smoothing * min(1.0, self._baseline / self.full_baseline_m)
+            if self.full_gain > 0:
+                w *= min(1.0, (self._ratio - 1.0 - self.min_gain) / self.full_gain)
             self.d_rad += w * (best - self.d_rad)
             self.counts["estimates"] += 1
         self.history.append((t, math.nan if best is None else best, self.d_rad))
