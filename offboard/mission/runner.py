@@ -16,7 +16,7 @@ import numpy as np
 
 from mavlink_px4 import dialect as mv
 
-from .. import defaults
+from .. import defaults, frames
 from ..control import ControlLawError, InsideObstacleError, clearance
 from ..frames import tilt_deg
 from ..link.rangefinder import RangeHeight
@@ -50,6 +50,7 @@ def _dist(a, b) -> float:
 
 LOW_START_M = 0.5          # a flight that starts lower than this above the ground climbs first
 FACE_VELOCITY_MPS = 0.5    # sensing with a camera: above this speed the nose follows the velocity
+VIEW_CRAWL_MPS = 0.5       # sensing with a camera: the route's speed while moving outside its view
 CAMERA_YAW_RATE_RADPS = 1.0   # sensing with a camera: the nose turns this fast (the gains' 0.5 left a
 #                               trunk 54 deg off the nose while the vehicle flew at it)
 
@@ -409,6 +410,25 @@ class Mission:
             if float(np.hypot(*d)) > (1e-6 if d is v else 1.0):
                 self.ctl.yaw_ref_rad = math.atan2(float(d[1]), float(d[0]))
             self.ctl.yaw_rate_max_radps = CAMERA_YAW_RATE_RADPS
+            if self.follower is not None:
+                self.follower.v_cap = self._view_cap(s)
+
+    def _view_cap(self, s) -> float:
+        """The route's speed while the vehicle moves outside the camera's view: VIEW_CRAWL_MPS
+        (else no cap). The nose turns at CAMERA_YAW_RATE_RADPS: after a reversal the law flew
+        3 m at 1.5 m/s sideways and up into a trunk it had not looked at (the heading study's
+        forest 43: the only contact in the sensing studies, docs/SENSING.md). The camera looks
+        along the body's x axis (the bundled and emulated mounts)."""
+        hf, vf = self.onboard.camera_hfov_rad, self.onboard.camera_vfov_rad
+        if hf is None or vf is None or s.v_ned is None or not s.has_attitude:
+            return math.inf
+        v = np.asarray(s.v_ned, float)
+        if not np.all(np.isfinite(v)) or float(np.linalg.norm(v)) <= VIEW_CRAWL_MPS:
+            return math.inf
+        v_frd = frames.quat_to_rot(s.q_wxyz).T @ v
+        az = math.atan2(float(v_frd[1]), float(v_frd[0]))
+        el = math.atan2(-float(v_frd[2]), math.hypot(float(v_frd[0]), float(v_frd[1])))
+        return VIEW_CRAWL_MPS if abs(az) > 0.5 * hf or abs(el) > 0.5 * vf else math.inf
 
     # A sensed surface that moves in on the vehicle by a little (a trunk's returns moved by the
     # estimate's heading error, a box's face refit a voxel nearer: the margin aborts of the

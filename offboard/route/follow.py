@@ -5,7 +5,7 @@ The route is sampled every `sample_m`, each sample with the law's clearance to t
 At each update, for the vehicle at p:
   sigma_p   the arclength of the nearest sample, searched forward from the last one (monotone);
   s_gov     the smallest clearance of the route over the next `look_m` and at p itself;
-  v_lim     min(v_max, v_min + c_v s_gov): the speed the law may reach there;
+  v_lim     min(v_max, v_cap, v_min + c_v s_gov): the speed the law may reach there;
   D         the distance ahead at which the law's pull (pseudo-Huber, kp, L) balances its damping
             kv at v_lim: pull(D) = kv v_lim, capped at d_max;
   sigma_g   max(previous sigma_g, the farthest sample within sigma_p + max(D, look_m) in line of
@@ -66,6 +66,7 @@ class RouteFollower:
         self.i_g = 0                   # subgoal sample (monotone)
         self.switches = 0              # updates that moved the subgoal
         self.v_lim = self.v_max
+        self.v_cap = math.inf          # a cap the mission sets from outside (the camera's view: runner.py)
         self.goal = self.pts[0].copy()   # the law's goal (set by update)
         self.remaining_m = float(self.sigma[-1])   # the route still to fly from the vehicle (update)
 
@@ -119,7 +120,7 @@ class RouteFollower:
         ahead = self.sigma <= self.sigma[self.i_p] + self.look_m
         c_p = law_clearance(self.obs, p, 5.0)
         s_gov = min(float(self.clear[self.i_p:][ahead[self.i_p:]].min()), c_p)
-        self.v_lim = min(self.v_max, self.v_min + self.c_v * max(0.0, s_gov))
+        self.v_lim = min(self.v_max, self.v_cap, self.v_min + self.c_v * max(0.0, s_gov))
         D = pull_distance(self.v_lim, self.kp, self.L, self.kv, self.d_max)
         j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + max(D, self.look_m), side="right")) - 1
         j = max(self.i_g, min(n - 1, j))

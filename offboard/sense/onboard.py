@@ -31,6 +31,7 @@ class OnboardMap:
         self.radius_m, self.every_s = radius_m, every_s
         self.extrude, self.band_m = bool(extrude), float(band_m)   # extrude: a planar sensor only
         self.camera_hfov_rad: float | None = None    # the depth camera's, from its frames
+        self.camera_vfov_rad: float | None = None
         self.keep_history = False      # keep every update's voxels and boxes (the viewer's record)
         self.t_mission = math.nan      # the mission's clock at this tick (the runner sets it; the log's t)
         self.history: list = []        # (t vehicle s, p_ned, occupied voxel centres NED, boxes)
@@ -139,6 +140,7 @@ class OnboardMap:
                 pose = (pose[0], hdg.rot_z(d_rad) @ pose[1])
             if kind == "depth":
                 self.camera_hfov_rad = 2.0 * math.atan(0.5 * x.depth_mm.shape[1] / x.fx)
+                self.camera_vfov_rad = 2.0 * math.atan(0.5 * x.depth_mm.shape[0] / x.fy)
                 p_hit = self._valid(pose[0], pts.depth_points(x, *pose), x.min_m)
                 if self.heading is not None:
                     self.heading.add(tv, pose[0], self._off_ground(p_hit, count=False), d_rad)

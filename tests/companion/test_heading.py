@@ -128,3 +128,45 @@ def test_the_onboard_map_places_a_trunk_where_it_is_with_the_heading_9_5_deg_off
     assert len(boxes[True]) >= 3
     assert worst_centre_error(boxes[True]) < 0.4, boxes[True].center
     assert worst_centre_error(boxes[False]) > 0.6
+
+
+def test_moving_outside_the_cameras_view_caps_the_routes_speed():
+    """Mission._view_cap: the velocity within the camera's view (the body's x axis, 87 x 58 deg) is
+    not capped; sideways, backwards or climbing steeper than the view's half-height it is held to
+    VIEW_CRAWL_MPS; slower than that, or before a frame, no cap. The follower takes it as v_cap."""
+    from offboard.mission.runner import VIEW_CRAWL_MPS, Mission
+    ob = SimpleNamespace(camera_hfov_rad=math.radians(87.0), camera_vfov_rad=math.radians(58.0))
+    yaw = math.radians(30.0)
+
+    def cap(v_ned, cam=ob):
+        s = SimpleNamespace(v_ned=np.array(v_ned, float), has_attitude=True,
+                            q_wxyz=frames.rot_to_quat(frames.rot_from_euler(0.0, 0.0, yaw)))
+        return Mission._view_cap(SimpleNamespace(onboard=cam), s)
+
+    ahead = [math.cos(yaw), math.sin(yaw), 0.0]
+    assert cap([1.5 * x for x in ahead]) == math.inf
+    side = [-math.sin(yaw), math.cos(yaw), 0.0]                   # 90 deg off the nose
+    assert cap([1.5 * x for x in side]) == VIEW_CRAWL_MPS
+    assert cap([-1.5 * x for x in ahead]) == VIEW_CRAWL_MPS       # backwards
+    assert cap([0.6 * ahead[0], 0.6 * ahead[1], -0.8]) == VIEW_CRAWL_MPS   # climbing 53 deg up
+    assert cap([1.2 * ahead[0], 1.2 * ahead[1], -0.5]) == math.inf        # 23 deg up: in view
+    assert cap([0.3 * x for x in side]) == math.inf               # a crawl already
+    assert cap([1.5 * x for x in side], SimpleNamespace(camera_hfov_rad=None, camera_vfov_rad=None)) == math.inf
+
+
+def test_the_follower_settles_at_no_more_than_its_cap():
+    from offboard.config.maps import empty_map
+    from offboard.control import ObstacleSet
+    from offboard.route.follow import RouteFollower
+    from offboard.mission.routing import plan_for
+    m = empty_map("NED").with_ground_default(9.81)
+    a, b = np.array([0.0, 0.0, -2.0]), np.array([20.0, 0.0, -2.0])
+    route, _ = plan_for(m, 0.5, a, b)
+    f = RouteFollower(route, ObstacleSet.from_map(m), kp=1.0, L=1.0, kv=1.5, v_max=2.0)
+    g_free = f.update(a)
+    assert f.v_lim == pytest.approx(2.0)
+    f2 = RouteFollower(route, ObstacleSet.from_map(m), kp=1.0, L=1.0, kv=1.5, v_max=2.0)
+    f2.v_cap = 0.5
+    g_cap = f2.update(a)
+    assert f2.v_lim == pytest.approx(0.5)
+    assert np.linalg.norm(g_cap - a) < np.linalg.norm(g_free - a)    # the subgoal nearer: a slower pull
