@@ -1,8 +1,8 @@
 # Issue 21's done-when figures on the final flight code (the heading from the returns, giving way,
 # the one-layer planar map, the Hold point): the 100 seeded forests through the bundled simulator
-# with its estimator (PX4_SIH), no map: the planar range sensor and the depth camera nominal, and
-# the depth camera degraded (100 ms latency, 10 % of the pixels dropped, a 60 deg field of view,
-# at once). 100 forests x 3 = 300 flights. Rows: docs/studies/sensing/sensing_forests_final.parquet.
+# with its estimator (PX4_SIH), no map: the planar range sensor and the depth camera, nominal.
+# 100 forests x 2 = 200 flights. Rows: docs/studies/sensing/sensing_forests_final.parquet. The
+# degraded camera is sensing_forests_degraded.yaml (not re-run on this code).
 version: 1
 name: sensing_forests_final
 runner: mavlink
@@ -12,8 +12,7 @@ scenes:
 vehicles: [px4_sih_quadx]
 gains: {file: ../gains/sih_rate.yaml}
 sensing:
-  - {sense: [range, depth]}
-  - {sense: depth, latency_ms: 100, dropout: 0.1, fov_deg: 60}
+  sense: [range, depth]
 disturbances:
   estimator: {estimator: px4_sih}
 runner_options:
