@@ -51,6 +51,8 @@ def _dist(a, b) -> float:
 LOW_START_M = 0.5          # a flight that starts lower than this above the ground climbs first
 FACE_VELOCITY_MPS = 0.5    # sensing with a camera: above this speed the nose follows the velocity
 VIEW_CRAWL_MPS = 0.5       # sensing with a camera: the route's speed while moving outside its view
+VIEW_SLACK_RAD = math.radians(30.0)   # ... well outside it: past each half-angle by this (at the edge
+#                               the law steers round what it sees; held there, 9 of 83 forests failed)
 CAMERA_YAW_RATE_RADPS = 1.0   # sensing with a camera: the nose turns this fast (the gains' 0.5 left a
 #                               trunk 54 deg off the nose while the vehicle flew at it)
 
@@ -414,8 +416,8 @@ class Mission:
                 self.follower.v_cap = self._view_cap(s)
 
     def _view_cap(self, s) -> float:
-        """The route's speed while the vehicle moves outside the camera's view: VIEW_CRAWL_MPS
-        (else no cap). The nose turns at CAMERA_YAW_RATE_RADPS: after a reversal the law flew
+        """The route's speed while the vehicle moves well outside the camera's view (past a
+        half-angle by VIEW_SLACK_RAD): VIEW_CRAWL_MPS (else no cap). The nose turns at CAMERA_YAW_RATE_RADPS: after a reversal the law flew
         3 m at 1.5 m/s sideways and up into a trunk it had not looked at (the heading study's
         forest 43: the only contact in the sensing studies, docs/SENSING.md). The camera looks
         along the body's x axis (the bundled and emulated mounts)."""
@@ -428,7 +430,8 @@ class Mission:
         v_frd = frames.quat_to_rot(s.q_wxyz).T @ v
         az = math.atan2(float(v_frd[1]), float(v_frd[0]))
         el = math.atan2(-float(v_frd[2]), math.hypot(float(v_frd[0]), float(v_frd[1])))
-        return VIEW_CRAWL_MPS if abs(az) > 0.5 * hf or abs(el) > 0.5 * vf else math.inf
+        out = abs(az) > 0.5 * hf + VIEW_SLACK_RAD or abs(el) > 0.5 * vf + VIEW_SLACK_RAD
+        return VIEW_CRAWL_MPS if out else math.inf
 
     # A sensed surface that moves in on the vehicle by a little (a trunk's returns moved by the
     # estimate's heading error, a box's face refit a voxel nearer: the margin aborts of the

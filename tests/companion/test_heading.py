@@ -131,9 +131,9 @@ def test_the_onboard_map_places_a_trunk_where_it_is_with_the_heading_9_5_deg_off
 
 
 def test_moving_outside_the_cameras_view_caps_the_routes_speed():
-    """Mission._view_cap: the velocity within the camera's view (the body's x axis, 87 x 58 deg) is
-    not capped; sideways, backwards or climbing steeper than the view's half-height it is held to
-    VIEW_CRAWL_MPS; slower than that, or before a frame, no cap. The follower takes it as v_cap."""
+    """Mission._view_cap: the velocity within the camera's view (the body's x axis, 87 x 58 deg) or
+    near it is not capped; well outside it (sideways, backwards, climbing steeply: past a
+    half-angle by 30 deg) it is held to VIEW_CRAWL_MPS; slower than that, or before a frame, no cap. The follower takes it as v_cap."""
     from offboard.mission.runner import VIEW_CRAWL_MPS, Mission
     ob = SimpleNamespace(camera_hfov_rad=math.radians(87.0), camera_vfov_rad=math.radians(58.0))
     yaw = math.radians(30.0)
@@ -148,7 +148,8 @@ def test_moving_outside_the_cameras_view_caps_the_routes_speed():
     side = [-math.sin(yaw), math.cos(yaw), 0.0]                   # 90 deg off the nose
     assert cap([1.5 * x for x in side]) == VIEW_CRAWL_MPS
     assert cap([-1.5 * x for x in ahead]) == VIEW_CRAWL_MPS       # backwards
-    assert cap([0.6 * ahead[0], 0.6 * ahead[1], -0.8]) == VIEW_CRAWL_MPS   # climbing 53 deg up
+    assert cap([0.4 * ahead[0], 0.4 * ahead[1], -1.0]) == VIEW_CRAWL_MPS   # climbing 68 deg up
+    assert cap([0.9 * ahead[0], 0.9 * ahead[1], -0.8]) == math.inf        # 42 deg up: near the view
     assert cap([1.2 * ahead[0], 1.2 * ahead[1], -0.5]) == math.inf        # 23 deg up: in view
     assert cap([0.3 * x for x in side]) == math.inf               # a crawl already
     assert cap([1.5 * x for x in side], SimpleNamespace(camera_hfov_rad=None, camera_vfov_rad=None)) == math.inf
@@ -157,8 +158,8 @@ def test_moving_outside_the_cameras_view_caps_the_routes_speed():
 def test_the_follower_settles_at_no_more_than_its_cap():
     from offboard.config.maps import empty_map
     from offboard.control import ObstacleSet
-    from offboard.route.follow import RouteFollower
     from offboard.mission.routing import plan_for
+    from offboard.route.follow import RouteFollower
     m = empty_map("NED").with_ground_default(9.81)
     a, b = np.array([0.0, 0.0, -2.0]), np.array([20.0, 0.0, -2.0])
     route, _ = plan_for(m, 0.5, a, b)
