@@ -90,7 +90,7 @@ def sensor_flags(se: dict | None, port: int) -> tuple[list, dict]:
     for k, (flag, _, _) in SENSING_AXES.items():
         if se[k] is not None:
             sim += [flag, f"{se[k]:.12g}"]
-    return sim, {"sense": se["sense"], "sensor_listen": port, "sensed_heading": se.get("heading", "estimate")}
+    return sim, {"sense": se["sense"], "sensor_listen": port, "sensed_heading": se.get("heading", "auto")}
 
 
 def scene_map(scene: dict, path_for_generated: str | None = None):

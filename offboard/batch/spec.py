@@ -83,7 +83,7 @@ SENSES = ("map", "range", "depth", "both")     # map: the map given, no sensing 
 SENSING_AXES = {"noise": ("--sensor-noise", 0.0, 0.5), "dropout": ("--sensor-dropout", 0.0, 1.0),
                 "latency_ms": ("--sensor-latency-ms", 0.0, 2000.0), "fov_deg": ("--sensor-fov", 5.0, 360.0),
                 "rate_hz": ("--sensor-rate", 0.5, 200.0)}
-HEADINGS = ("estimate", "off")     # the companion's --sensed-heading (docs/SENSING.md "Heading")
+HEADINGS = ("auto", "estimate", "off")     # the companion's --sensed-heading (docs/SENSING.md "Heading")
 SENSING_KEYS = {"sense", "prior_map", "seed", "heading", *SENSING_AXES}
 
 
@@ -446,7 +446,7 @@ def _sensing_cases(d, path, runner, key="sensing"):
     seed = d.get("seed", "scene")
     if seed != "scene" and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         _err(path, f"{key}.seed", f"{seed!r}: expected 'scene' (the scene's seed) or an integer >= 0")
-    heads = d.get("heading", "estimate")
+    heads = d.get("heading", "auto")
     # YAML 1.1 reads a bare `off` as false: taken as "off" (true is no heading mode: refused)
     heads = ["off" if x is False else x for x in (heads if isinstance(heads, list) else [heads])]
     if not heads:

@@ -168,10 +168,10 @@ def run_fly(a: FlyOptions, log, labels: list | None = None) -> int:
             sense_args = ["--sense", a.sense, "--sensor-port", str(stream.port)]
             # built (and its kernels compiled) before the link opens: nothing slow between the
             # first telemetry and the first tick
-            from ..sense.heading import HeadingCorrection
+            from ..sense.heading import HeadingCorrection, heading_estimated
             onboard = OnboardMap(stream, inp.obstacle_map, extrude=a.sense == "range",
                                  host_clock=a.sensor_clock == "host",
-                                 heading=HeadingCorrection() if a.sensed_heading == "estimate" else None)
+                                 heading=HeadingCorrection() if heading_estimated(a.sensed_heading, a.sense) else None)
             if route is not None:
                 from .routing import warm_up_sensed
                 warm_up_sensed()

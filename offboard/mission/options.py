@@ -219,7 +219,9 @@ FLY_ONLY = (  # `fly`'s own; `mission` drops the first four (PX4's mission items
         choices=("range", "depth", "both"), absent="no sensing"),
     opt("sensed_heading", "str", "", "with --sense: the estimate's heading error, estimated from how the "
         "returns of the last seconds agree as the vehicle flies (docs/SENSING.md \"Heading\"), corrects where "
-        "they are placed; off: placed with the estimate's heading", "estimate", choices=("estimate", "off")),
+        "they are placed; off: placed with the estimate's heading; auto: estimate with the planar range sensor "
+        "alone, off with the depth camera (its estimate is no better than EKF2's few degrees)", "auto",
+        choices=("auto", "estimate", "off")),
     opt("world", "str", "", "with --sense and the bundled simulator: the world its sensors see",
         absent="the scenario's map, or --map"),
     opt("sensor_clock", "str", "", "with --sense: the clock the sensors stamp captures with: the vehicle's "

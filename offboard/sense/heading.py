@@ -61,6 +61,14 @@ def warm_up() -> None:
     agreement(np.zeros(2), z, z, z, z, 0.1)
 
 
+def heading_estimated(mode: str, sense: str) -> bool:
+    """fly --sensed-heading: `estimate`, `off`, or `auto`: estimated with the planar range sensor
+    alone. The depth camera's estimate leaves 4-6 deg rms in flight whatever EKF2's error: on real
+    PX4 it was worse than EKF2's own in 4 of 6 flights (1.9-4.3 deg rms there), and with the bundled
+    PX4_SIH's ~5 deg (docs/SENSING.md "Heading"); the planar sensor's leaves 2-4."""
+    return mode == "estimate" or (mode == "auto" and sense == "range")
+
+
 def rot_z(d_rad: float) -> np.ndarray:
     """The rotation about NED down (clockwise seen from above) by d_rad: R_ned_corrected_ned."""
     c, s = math.cos(d_rad), math.sin(d_rad)

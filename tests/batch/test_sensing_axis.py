@@ -48,7 +48,7 @@ def test_the_sensing_grid_is_the_product_of_its_lists(tmp_path):
 
 
 @pytest.mark.parametrize("edit, key, words", [
-    (("heading: [estimate, off]", "heading: sideways"), "sensing.heading", "expected one of estimate, off"),
+    (("heading: [estimate, off]", "heading: sideways"), "sensing.heading", "expected one of auto, estimate, off"),
     (("heading: [estimate, off]", "heading: []"), "sensing.heading", "empty grid"),
     (("sense: [map, range, depth]", "sense: [sonar]"), "sensing.sense[0]", "expected one of"),
     (("latency_ms: [null, 100]", "latency_ms: -5"), "sensing.latency_ms", "within 0..2000"),
