@@ -64,7 +64,7 @@ def warm_up() -> None:
 def heading_estimated(mode: str, sense: str) -> bool:
     """fly --sensed-heading: `estimate`, `off`, or `auto`: estimated with the planar range sensor
     alone. The depth camera's estimate leaves 4-6 deg rms in flight whatever EKF2's error: on real
-    PX4 it was worse than EKF2's own in 4 of 6 flights (1.9-4.3 deg rms there), and with the bundled
+    PX4 it was worse than EKF2's own in 4 of 6 flights (1.9-4.3 deg rms there; equal in a fifth), and with the bundled
     PX4_SIH's ~5 deg (docs/SENSING.md "Heading"); the planar sensor's leaves 2-4."""
     return mode == "estimate" or (mode == "auto" and sense == "range")
 
