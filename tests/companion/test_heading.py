@@ -92,15 +92,7 @@ def test_the_onboard_map_places_a_trunk_where_it_is_with_the_heading_9_5_deg_off
     from offboard.config.maps import empty_map
     from offboard.sense.onboard import OnboardMap
     from offboard.sense.stream import PlanarScan
-
-    class Scans:
-        def __init__(self):
-            self.queue, self.counts = [], {}
-
-        def poll(self):
-            out, self.queue = self.queue, []
-            return out
-
+    from tests.companion.test_sensing import _Scans as Scans
     trunks, err = _trunks(3), math.radians(9.5)
     boxes = {}
     for corrected in (True, False):
