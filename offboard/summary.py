@@ -17,8 +17,8 @@ from pathlib import Path
 from .atomic import write_json_atomic
 from .outcome import Outcome, exit_code
 
-SUMMARY_VERSION = 2          # written as `summary_version`; files without it are version 0 (1's keys);
-#                              2 added hold_point
+SUMMARY_VERSION = 3          # written as `summary_version`; files without it are version 0 (1's keys);
+#                              2 added hold_point, 3 realtime_clock
 VERSION_KEY = "summary_version"
 
 
@@ -79,6 +79,7 @@ class FlightSummary:
     route: dict | None = None
     route_flown: dict | None = None
     lockstep_spin: dict | None = None
+    realtime_clock: dict | None = None
     sim: dict | None = None
     # the keys the document holds (not a JSON key)
     keys: frozenset = field(default=frozenset(), repr=False, compare=True)

@@ -13,23 +13,23 @@ from offboard.mission.runner import Report
 from offboard.outcome import EXIT_CODES, Outcome
 from offboard.summary import FIELDS, SUMMARY_VERSION, FlightSummary, no_route, preflight_refused, start_failed
 
-# every key `offboard fly --summary` and the daemon's --log-dir write, as of summary_version 2
-# (2 = 1 + hold_point)
+# every key `offboard fly --summary` and the daemon's --log-dir write, as of summary_version 3
+# (2 = 1 + hold_point, 3 = 2 + realtime_clock)
 TODAY_KEYS = [
     "V1_start", "backend", "certificate", "collisions", "crash", "envelope_ticks", "events", "exit_code",
     "final_error_m", "final_error_truth_m", "frame", "gains", "goal_map", "hold_confirmed",
     "hold_point", "hover_thrust_believed", "link", "lockstep", "lockstep_spin", "log_t0_s", "lowest_height_m", "map",
     "max_rate_sent_radps", "max_tilt_deg", "method", "method_stats", "min_clearance", "nearest_obstacle",
-    "obstacle_distance", "outcome", "preflight", "range_height", "rate_hz", "rate_saturated_ticks", "reached",
+    "obstacle_distance", "outcome", "preflight", "range_height", "rate_hz", "rate_saturated_ticks", "reached", "realtime_clock",
     "reason", "replans", "route", "route_flown", "safety_margin_from", "safety_margin_m", "scene", "sensing",
     "setpoint_rate_hz", "setpoints_sent", "sim", "stalls", "streams_settled", "thrust_sent", "time_to_goal",
     "vehicle", "wall_s",
 ]
 # what run_fly adds to _summary's fields after the flight (sensing, obstacle_distance, route,
-# route_flown and lockstep_spin only when they apply), then the bundled simulator's three
+# route_flown, lockstep_spin and realtime_clock only when they apply), then the bundled simulator's three
 RUN_FLY_SECTIONS = {"preflight", "streams_settled", "log_t0_s", "certificate", "method", "method_stats",
                     "range_height", "sensing", "obstacle_distance", "route", "route_flown", "stalls", "replans",
-                    "lockstep_spin"}
+                    "lockstep_spin", "realtime_clock"}
 SIMULATOR_KEYS = {"sim", "collisions", "final_error_truth_m"}
 NOT_FLOWN = {"outcome", "reason", "reached", "time_to_goal", "min_clearance", "collisions", "setpoints_sent"}
 

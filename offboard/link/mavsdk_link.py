@@ -58,6 +58,7 @@ class MavsdkLink:
         self._tasks: list = []
         self._latest_sp = None
         self._sp_event = None
+        self._state_arrived = threading.Event()     # set on each position or attitude: poll's wake
         self._offboard_started = False
         self._counts: dict[str, int] = {}
         self.rc_healthy = None
@@ -161,10 +162,12 @@ class MavsdkLink:
         self.state = self.state.updated(
             p_ned=np.array([p.north_m, p.east_m, p.down_m], float),
             v_ned=np.array([v.north_m_s, v.east_m_s, v.down_m_s], float), t_pos_wall=now, t_pos_vehicle=now)
+        self._state_arrived.set()
 
     def _on_quat(self, q, now):
         self.state = self.state.updated(q_wxyz=np.array([q.w, q.x, q.y, q.z], float),
                                         t_att_wall=now, t_att_vehicle=now)
+        self._state_arrived.set()
 
     def _on_rates(self, w, now):
         self.state = self.state.updated(omega_frd=np.array([w.roll_rad_s, w.pitch_rad_s, w.yaw_rad_s], float))
@@ -199,10 +202,11 @@ class MavsdkLink:
                                         range_max_m=float(d.maximum_distance_m), t_range_wall=now, t_range_vehicle=now)
 
     def poll(self, timeout_s: float = 0.0) -> int:
-        """Telemetry arrives on MAVSDK's threads; this only waits."""
-        if timeout_s > 0:
-            time.sleep(timeout_s)
-        return 0
+        """Telemetry arrives on MAVSDK's threads; this waits up to timeout_s for a position or an
+        attitude to arrive (1) or not (0), so the real-time clock ticks on arrival."""
+        got = self._state_arrived.wait(timeout_s) if timeout_s > 0 else self._state_arrived.is_set()
+        self._state_arrived.clear()
+        return int(got)
 
     def send_heartbeat_if_due(self) -> None:
         """MAVSDK sends the companion's HEARTBEAT itself."""

@@ -11,6 +11,8 @@ import gc
 import math
 import time
 
+import numpy as np
+
 from ..spin import DEFAULT_SPIN_S, Spinner
 
 
@@ -24,29 +26,37 @@ def _clamped_dt(measured: float, nominal: float) -> float:
 
 
 class RealtimeClock:
-    """One tick per slot of the period grid. A tick starts as soon as fresh telemetry (a newer
-    LOCAL_POSITION_NED and ATTITUDE_QUATERNION, or one of them and `SETTLE_S` without the other)
-    arrives inside the last `WINDOW_S` of its slot, else at the slot's end: never more than one
-    tick per slot, never a tick later than the grid (a missing message never stalls the stream).
-    The grid's phase follows the telemetry slowly (`LOCK_GAIN`, at most `LOCK_STEP_S` a tick) so
-    that a stream at the setpoint rate lands inside the window; at another rate (PX4: attitude
-    ~220 Hz, position ~122 Hz at 250 Hz asked) it simply ticks on the newest data or on time.
-    The last `SPIN_S` before a deadline is busy-polled. The cyclic GC runs (young generations)
-    right after a send, where the period has slack, not at random inside the next tick."""
+    """Ticks on telemetry's arrival, on a grid at the asked rate. Tick k owns the window
+    [g_k - dt/2, g_k + dt/2] of the grid g_k = g_(k-1) + dt: it starts as soon as fresh state
+    (a newer ODOMETRY, or LOCAL_POSITION_NED and ATTITUDE_QUATERNION, or one of the pair and
+    `SETTLE_S` without the other) arrives inside its window, so the setpoint leaves one law step
+    after the state it is computed from; with none by the window's end it runs on the newest
+    state (a missing message never stalls the stream; the mission's staleness checks judge it).
+    One tick per window keeps the mean rate the asked one whatever the telemetry's rate (PX4:
+    attitude ~220 Hz, position ~122 Hz at 250 Hz asked). When the state comes about once a
+    period or slower, the grid's phase follows its arrivals slowly (`LOCK_GAIN`, at most
+    `LOCK_STEP_S` a tick) to keep them inside the windows. The wait blocks in the link's poll,
+    which returns on an arrival. The cyclic GC runs (young generations) right after a send,
+    where the period has slack, not at random inside the next tick."""
 
     lockstep = False
-    WINDOW_S, SETTLE_S, SPIN_S = 0.0008, 0.0003, 0.0004
-    LOCK_GAIN, LOCK_STEP_S, LOCK_MARGIN_S = 0.1, 0.0001, 0.0003
+    SETTLE_S = 0.0003
+    LOCK_GAIN, LOCK_STEP_S = 0.1, 0.0001
     GC_EVERY = 25
+    KEEP = 8192
 
     def __init__(self, link, rate_hz: float):
         self.link, self.dt = link, 1.0 / rate_hz
-        self._next = time.monotonic()
         self.last_dt, self._t_prev = self.dt, None
+        self._g = None                          # the grid instant of the last tick
+        self._t_tick = None
         self._seen = (float("-inf"), float("-inf"))
+        self._arrival, self.state_dt = float("-inf"), None   # the state's inter-arrival time (EMA)
         self._ticks = 0
         self._gc_was = None
-        self.window = min(self.WINDOW_S, 0.5 * self.dt)
+        self.late_ticks = 0                     # windows that closed with no fresh state
+        self._period = np.full(self.KEEP, np.nan)   # the last KEEP ticks: period, state's age (s)
+        self._age = np.full(self.KEEP, np.nan)
 
     def now(self) -> float:
         return time.monotonic()
@@ -65,55 +75,81 @@ class RealtimeClock:
         st = getattr(self.link, "state", None)
         return (getattr(st, "t_pos_wall", float("-inf")), getattr(st, "t_att_wall", float("-inf")))
 
+    def _note(self, stamps) -> None:
+        """The state's inter-arrival time, from each newer stamp seen."""
+        t = max(stamps)
+        if t > self._arrival:
+            if math.isfinite(self._arrival) and t - self._arrival < 4.0 * self.dt:
+                gap = t - self._arrival
+                self.state_dt = gap if self.state_dt is None else 0.9 * self.state_dt + 0.1 * gap
+            self._arrival = t
+
     def _wait(self) -> None:
-        self._next += self.dt
         mono, poll = time.monotonic, self.link.poll
         now = mono()
-        if self._next < now - self.dt:         # fell behind by more than a period: resync
-            self._next = now
-        self._gc_step(now)
-        deadline = self._next
-        opens = deadline - self.window
-        seen = self._seen
-        first_fresh = None
+        g = now if self._g is None else self._g + self.dt
+        if g < now - self.dt:                   # fell behind by more than a period: resync
+            g = now
+        opens, closes = g - 0.5 * self.dt, g + 0.5 * self.dt
+        self._gc_step(now, g)
+        base = self._seen                       # what the last tick ran on
+        trigger = None                          # the first fresh arrival inside the window
         while True:
+            pos, att = stamps = self._stamps()
+            self._note(stamps)
             now = mono()
-            if now >= deadline:
-                break
-            pos, att = self._stamps()
-            fresh_p, fresh_a = pos > seen[0], att > seen[1]
-            if fresh_p or fresh_a:
+            fresh_p, fresh_a = pos > base[0], att > base[1]
+            if trigger is None and (fresh_p or fresh_a):
                 newest = max(pos if fresh_p else float("-inf"), att if fresh_a else float("-inf"))
-                if first_fresh is None:
-                    first_fresh = newest
-                if now >= opens and ((fresh_p and fresh_a) or now - first_fresh >= self.SETTLE_S):
-                    self._lock(newest, deadline)
-                    break
+                if newest >= opens:
+                    trigger = newest
+                elif now >= opens:              # came before the window: the window waits for newer
+                    base = stamps
+                    fresh_p = fresh_a = False
+            if trigger is not None and ((fresh_p and fresh_a) or now - trigger >= self.SETTLE_S):
+                break
+            if now >= closes:
+                self.late_ticks += trigger is None
+                break
             if now < opens:
-                wake = opens if first_fresh is None else min(opens, deadline - self.SPIN_S)
-            elif first_fresh is not None:
-                wake = min(first_fresh + self.SETTLE_S, deadline - self.SPIN_S)
+                wake = opens
+            elif trigger is None:
+                wake = closes
             else:
-                wake = deadline - self.SPIN_S
-            if wake - now > 0.0:
-                poll(wake - now)
-            else:
-                poll(0.0)                       # spin: the last SPIN_S, or settling
+                wake = min(trigger + self.SETTLE_S, closes)
+            poll(max(0.0, wake - now))          # returns early on an arrival
+        t = mono()
         self._seen = self._stamps()
+        newest = max(self._seen)
+        if self.state_dt is not None and self.state_dt > 0.9 * self.dt and newest > max(base):
+            err = (trigger if trigger is not None else newest) - g
+            g += max(-self.LOCK_STEP_S, min(self.LOCK_STEP_S, self.LOCK_GAIN * err))
+        i = self._ticks % self.KEEP
+        if self._t_tick is not None:
+            self._period[i] = t - self._t_tick
+        self._age[i] = t - newest
+        self._g, self._t_tick = g, t
 
-    def _lock(self, arrival: float, deadline: float) -> None:
-        """Move the grid's phase a little toward `arrival + LOCK_MARGIN_S`."""
-        err = (arrival + self.LOCK_MARGIN_S) - deadline
-        self._next += max(-self.LOCK_STEP_S, min(self.LOCK_STEP_S, self.LOCK_GAIN * err))
+    def stats(self) -> dict:
+        """The summary's `realtime_clock`: ticks, late ticks (no fresh state in the window), the
+        state's inter-arrival time, and over the last KEEP ticks the period and the newest
+        state's age at the tick's start (ms)."""
+        def pct(a, q):
+            a = a[np.isfinite(a)]
+            return round(float(np.percentile(a, q)) * 1e3, 3) if a.size else None
+        return {"ticks": self._ticks, "late_ticks": self.late_ticks,
+                "state_dt_ms": None if self.state_dt is None else round(self.state_dt * 1e3, 3),
+                "period_ms_p50": pct(self._period, 50), "period_ms_p99": pct(self._period, 99),
+                "state_age_ms_p50": pct(self._age, 50), "state_age_ms_p99": pct(self._age, 99)}
 
-    def _gc_step(self, now: float) -> None:
+    def _gc_step(self, now: float, g: float) -> None:
         """Manual young-generation GC right after a send (automatic GC off while ticking)."""
         if self._gc_was is None:
             self._gc_was = gc.isenabled()
             gc.freeze()                        # start-up objects out of the collector's way
             gc.disable()
         self._ticks += 1
-        if self._ticks % self.GC_EVERY == 0 and self._next - now > 0.5 * self.dt:
+        if self._ticks % self.GC_EVERY == 0 and g - now > 0.5 * self.dt:
             gc.collect(1 if self._ticks % (self.GC_EVERY * 10) == 0 else 0)
 
     def forget(self) -> None:

@@ -266,6 +266,8 @@ def run_fly(a: FlyOptions, log, labels: list | None = None) -> int:
         if sp is not None:      # lockstep's waits: spun (a core was free) or blocked at once
             fields["lockstep_spin"] = {"spin_us": round(sp.spin_s * 1e6, 1), "waits_spun": sp.spun,
                                         "waits_blocked": sp.blocked, "waits_contended": sp.contended}
+        if not mission.clock.lockstep:  # real time: ticks on telemetry's arrival, as measured
+            fields["realtime_clock"] = mission.clock.stats()
         summary = FlightSummary.of(**fields)
         if rec is not None and a.log:
             rec.write(a.log)

@@ -88,6 +88,11 @@ def test_forest_realtime_100hz(tmp_path, backend):
         sim.proc.kill()
     check_flight(rc, s, ss, sim, CONFIGS / "maps" / "forest.yaml", SIH)
     assert s["range_height"]["active"] and s["range_height"]["used"] > 20, s["range_height"]   # DISTANCE_SENSOR heard
+    # the clock ticks on the state's arrival (ODOMETRY at 250 Hz) at the asked 100 Hz
+    rc_ = s["realtime_clock"]
+    print("realtime clock:", rc_)
+    assert abs(s["setpoint_rate_hz"] - 100.0) < 2.0, s["setpoint_rate_hz"]
+    assert rc_["state_age_ms_p50"] < 1.0 and rc_["late_ticks"] < 0.01 * rc_["ticks"], rc_
 
 
 def test_bundled_simulator_default_path(tmp_path):

@@ -44,7 +44,8 @@ def figures(f) -> dict:
            "envelope_ticks": s.get("envelope_ticks"), "cert_clean": (s.get("certificate") or {}).get("cert_clean"),
            # the climb's first sample onward (tilt) and the flight after the climb (height), truth
            "truth_max_tilt_deg": f.envelope(f.companion_phase_time("climb"), t_exit)["truth_max_tilt_deg"],
-           "truth_lowest_height_m": f.envelope(fly_t, t_exit)["truth_lowest_height_m"]}
+           "truth_lowest_height_m": f.envelope(fly_t, t_exit)["truth_lowest_height_m"],
+           "setpoint_rate_hz": s.get("setpoint_rate_hz"), "realtime_clock": s.get("realtime_clock")}
     (f.out / "figures.json").write_text(json.dumps(doc, indent=1) + "\n")
     print(json.dumps(doc))
     return doc
