@@ -39,7 +39,6 @@ DEFAULT_STREAMS_HZ = {
     mavlink.MAVLINK_MSG_ID_ODOMETRY: STATE_HZ,
     mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 5.0,
 }
-LOCKSTEP_UNREAD = ("ATTITUDE", "GLOBAL_POSITION_INT", "VFR_HUD", "BATTERY_STATUS", "HOME_POSITION")
 FALLBACK_STREAMS = (mavlink.MAVLINK_MSG_ID_LOCAL_POSITION_NED, mavlink.MAVLINK_MSG_ID_ATTITUDE_QUATERNION)
 FALLBACK_S = 1.0
 ODOMETRY_FRESH_S = 0.3      # while ODOMETRY is this recent, LOCAL_POSITION_NED/ATTITUDE_QUATERNION are ignored
@@ -177,7 +176,7 @@ class MavlinkLink:
         self.id_clash: tuple[int, int] | None = None     # another node heard with our sysid/compid
         self.rc_healthy: bool | None = None     # SYS_STATUS: RC receiver present and healthy
         self._t_open = None
-        self.streams_switched_off: list[str] = []   # budget.to_trim's on a serial line; lockstep's
+        self.streams_switched_off: list[str] = []   # budget.to_trim's, on a serial line
         self._trim_at, self._trim_counts = None, {}
         self._use_odometry = True                    # False: the budget asked the pair instead
         self.adapt_streams = True    # trim / ask more on a serial line (off in lockstep: rates follow the steps)
@@ -233,9 +232,8 @@ class MavlinkLink:
             doc.update(baud=self.url.baud, line_Bps=self.url.baud / 10.0,
                        rx_line_share=round(rx / secs / (self.url.baud / 10.0), 3),
                        tx_line_share=round(tx / secs / (self.url.baud / 10.0), 3),
-                       tx_frames_dropped=w.dropped_frames if w else 0, budget=self.budget.as_dict())
-        if self.url.scheme == "serial" or self.streams_switched_off:
-            doc["streams_switched_off"] = list(self.streams_switched_off)
+                       tx_frames_dropped=w.dropped_frames if w else 0, budget=self.budget.as_dict(),
+                       streams_switched_off=list(self.streams_switched_off))
         return doc
 
     @property
@@ -515,13 +513,6 @@ class MavlinkLink:
             if name not in self.streams_switched_off:
                 self.streams_switched_off.append(name)
                 self.command_long(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, link_budget.MSG_IDS[name], -1)
-
-    def quiet_for_lockstep(self) -> None:
-        """Lockstep: every step's telemetry is built, sent and parsed in series with the law, so
-        the streams the companion never reads are switched off, and with ODOMETRY asked the pair
-        it reads only when ODOMETRY stops (its fallback asks them back)."""
-        pair = ["LOCAL_POSITION_NED", "ATTITUDE_QUATERNION"] if self._use_odometry else []
-        self._switch_off(list(LOCKSTEP_UNREAD) + pair)
 
     def _trim_streams(self, now: float) -> None:
         """Once a second on a serial line: switch off what the companion does not read when the

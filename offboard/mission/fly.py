@@ -196,8 +196,6 @@ def run_fly(a: FlyOptions, log, labels: list | None = None) -> int:
         inp.vehicle = preflight.apply(inp.vehicle, pre)
         serial_streams(link, lockstep)
         link.request_streams()
-        if lockstep and hasattr(link, "quiet_for_lockstep"):
-            link.quiet_for_lockstep()
         settled = settle_serial_streams(link, "offboard fly", log, quiet=a.quiet)
         ctl = make_controller(a.method, inp.vehicle, inp.gains, inp.obstacle_map,
                               baseline_gains=baseline_overrides(a), hover_thrust=a.hover_thrust,

@@ -109,11 +109,3 @@ def test_bundled_simulator_default_path(tmp_path):
     assert rc == 0 and s["reached"] and s["collisions"] == 0, s
     assert s["lockstep"] is True and s["sim"]["event"] == "exit"
     assert (tmp_path / "plots" / "lyapunov.png").exists()
-    # lockstep: the streams the companion does not read are off (each step's telemetry is in
-    # series with the law), the state from ODOMETRY alone
-    link = s["link"]
-    off = {"ATTITUDE", "GLOBAL_POSITION_INT", "VFR_HUD", "BATTERY_STATUS", "HOME_POSITION",
-           "LOCAL_POSITION_NED", "ATTITUDE_QUATERNION"}
-    assert off <= set(link["streams_switched_off"]) and link["state_source"] == "odometry", link
-    hz = link["messages_rx_hz"]
-    assert all(hz.get(n, 0.0) < 0.05 * hz["ODOMETRY"] for n in off), hz
