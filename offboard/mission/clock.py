@@ -106,7 +106,7 @@ class RealtimeClock:
                 elif now >= opens:              # came before the window: the window waits for newer
                     base = stamps
                     fresh_p = fresh_a = False
-            if trigger is not None and ((fresh_p and fresh_a) or now - trigger >= self.SETTLE_S):
+            if trigger is not None and ((fresh_p and fresh_a) or now >= trigger + self.SETTLE_S):
                 break
             if now >= closes:
                 self.late_ticks += trigger is None
