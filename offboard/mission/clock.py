@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from ..metrics import compute_percentiles
 from ..spin import DEFAULT_SPIN_S, Spinner
 
 
@@ -134,13 +135,13 @@ class RealtimeClock:
         """The summary's `realtime_clock`: ticks, late ticks (no fresh state in the window), the
         state's inter-arrival time, and over the last KEEP ticks the period and the newest
         state's age at the tick's start (ms)."""
-        def pct(a, q):
-            a = a[np.isfinite(a)]
-            return round(float(np.percentile(a, q)) * 1e3, 3) if a.size else None
+        def ms(a):
+            p50, p99 = compute_percentiles(a[np.isfinite(a)])      # us
+            return (None, None) if p50 is None else (round(p50 / 1e3, 3), round(p99 / 1e3, 3))
+        (per50, per99), (age50, age99) = ms(self._period), ms(self._age)
         return {"ticks": self._ticks, "late_ticks": self.late_ticks,
                 "state_dt_ms": None if self.state_dt is None else round(self.state_dt * 1e3, 3),
-                "period_ms_p50": pct(self._period, 50), "period_ms_p99": pct(self._period, 99),
-                "state_age_ms_p50": pct(self._age, 50), "state_age_ms_p99": pct(self._age, 99)}
+                "period_ms_p50": per50, "period_ms_p99": per99, "state_age_ms_p50": age50, "state_age_ms_p99": age99}
 
     def _gc_step(self, now: float, g: float) -> None:
         """Manual young-generation GC right after a send (automatic GC off while ticking)."""

@@ -70,6 +70,10 @@ def test_state_at_the_rate_is_followed_tick_for_tick(run):
     assert np.max(age) < 1e-6, np.max(age)                 # both stamps at once: no settle wait
     assert c.late_ticks == 0
     assert abs(len(ticks) / ticks[-1] - 250.0) < 1.0
+    st = c.stats()                              # the summary's realtime_clock
+    assert st["ticks"] == len(ticks) and st["late_ticks"] == 0
+    assert abs(st["period_ms_p50"] - 4.0) < 0.1 and st["state_age_ms_p99"] < 0.001
+    assert abs(st["state_dt_ms"] - 4.0) < 0.2, st
 
 
 def test_faster_state_gives_the_asked_rate_on_fresh_state(run):
