@@ -53,6 +53,9 @@ FACE_VELOCITY_MPS = 0.5    # sensing with a camera: above this speed the nose fo
 VIEW_CRAWL_MPS = 0.5       # sensing with a camera: the route's speed while moving outside its view
 VIEW_SLACK_RAD = math.radians(30.0)   # ... well outside it: past each half-angle by this (at the edge
 #                               the law steers round what it sees; held there, 9 of 83 forests failed)
+VIEW_AHEAD_S = 1.0         # ... into space unknown to the map: the tube swept in this long at the speed
+VIEW_NEAR_M = 0.3          # ... from this far out (the camera's 0.2 m minimum range: never looked at)
+VIEW_UNKNOWN_FRAC = 0.1    # ... more than this share of it unknown
 CAMERA_YAW_RATE_RADPS = 1.0   # sensing with a camera: the nose turns this fast (the gains' 0.5 left a
 #                               trunk 54 deg off the nose while the vehicle flew at it)
 
@@ -155,6 +158,7 @@ class Mission:
         self.replan = None             # optional callable(p_ned, avoid) -> RouteFollower (raises NoRouteError)
         self.progress = ProgressMonitor()
         self._avoid: list = []         # (centre NED, radius) regions marked after stalls
+        self.view_ticks = {"outside": 0, "capped": 0}   # camera: ticks moving well outside its view, and capped
         self._legs: list = []          # the daemon's `path`: the waypoints after the current one
         self._t0 = None                # clock time of the first tick: mission time starts there
         self._cert_target = None       # the goal the certificate's V window is about
@@ -417,10 +421,13 @@ class Mission:
 
     def _view_cap(self, s) -> float:
         """The route's speed while the vehicle moves well outside the camera's view (past a
-        half-angle by VIEW_SLACK_RAD): VIEW_CRAWL_MPS (else no cap). The nose turns at CAMERA_YAW_RATE_RADPS: after a reversal the law flew
-        3 m at 1.5 m/s sideways and up into a trunk it had not looked at (the heading study's
-        forest 43: the only contact in the sensing studies, docs/SENSING.md). The camera looks
-        along the body's x axis (the bundled and emulated mounts)."""
+        half-angle by VIEW_SLACK_RAD) into space the map has not seen (`_unseen_ahead`):
+        VIEW_CRAWL_MPS (else no cap). The nose turns at CAMERA_YAW_RATE_RADPS: after a reversal the
+        law flew 3 m at 1.5 m/s sideways and up into a trunk it had not looked at (the heading
+        study's forest 43: the only contact in the sensing studies, docs/SENSING.md). Space the
+        camera looked through before (flying back the way it came) is not capped: there the
+        crawl only weakened the route's pull (it shortens the pull distance), and stalled. The
+        camera looks along the body's x axis (the bundled and emulated mounts)."""
         hf, vf = self.onboard.camera_hfov_rad, self.onboard.camera_vfov_rad
         if hf is None or vf is None or s.v_ned is None or not s.has_attitude:
             return math.inf
@@ -430,8 +437,32 @@ class Mission:
         v_frd = frames.quat_to_rot(s.q_wxyz).T @ v
         az = math.atan2(float(v_frd[1]), float(v_frd[0]))
         el = math.atan2(-float(v_frd[2]), math.hypot(float(v_frd[0]), float(v_frd[1])))
-        out = abs(az) > 0.5 * hf + VIEW_SLACK_RAD or abs(el) > 0.5 * vf + VIEW_SLACK_RAD
-        return VIEW_CRAWL_MPS if out else math.inf
+        if not (abs(az) > 0.5 * hf + VIEW_SLACK_RAD or abs(el) > 0.5 * vf + VIEW_SLACK_RAD):
+            return math.inf
+        self.view_ticks["outside"] += 1
+        if not self._unseen_ahead(s, v):
+            return math.inf
+        self.view_ticks["capped"] += 1
+        return VIEW_CRAWL_MPS
+
+    def _unseen_ahead(self, s, v_ned) -> bool:
+        """Whether more than VIEW_UNKNOWN_FRAC of the tube the vehicle sweeps in the next
+        VIEW_AHEAD_S (its radius wide, from VIEW_NEAR_M out) is unknown to the on-board map: no
+        ray passed through it lately and nothing is known in it (VoxelMap.unknown_count)."""
+        vox = getattr(self.onboard, "vox", None)
+        if vox is None or not s.has_position:
+            return True
+        speed = float(np.linalg.norm(v_ned))
+        u = np.asarray(v_ned, float) / speed
+        r = float(self.ctl.vehicle.radius_m)
+        a = np.cross(u, [0.0, 0.0, 1.0])
+        a = a / np.linalg.norm(a) if np.linalg.norm(a) > 1e-6 else np.array([1.0, 0.0, 0.0])
+        b = np.cross(u, a)
+        d = np.arange(VIEW_NEAR_M, VIEW_NEAR_M + r + speed * VIEW_AHEAD_S + 1e-9, 0.5 * vox.h)
+        offs = np.array([[0.0, 0.0], [r, 0.0], [-r, 0.0], [0.0, r], [0.0, -r]])
+        pts = (np.asarray(s.p_ned, float) + d[:, None, None] * u + offs[None, :, :1] * a + offs[None, :, 1:] * b)
+        pts = pts.reshape(-1, 3)
+        return vox.unknown_count(pts, float(s.t_pos_vehicle)) > VIEW_UNKNOWN_FRAC * len(pts)
 
     # A sensed surface that moves in on the vehicle by a little (a trunk's returns moved by the
     # estimate's heading error, a box's face refit a voxel nearer: the margin aborts of the

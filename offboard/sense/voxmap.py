@@ -177,6 +177,26 @@ def _occupied(score, t_seen, o, r, shape, lo, hi, t, out):
 
 
 @njit(**_OPT)
+def _unknown(score, t_seen, t_free, o, r, shape, h, pts, t):
+    """How many of the points lie in voxels neither occupied nor seen free within DECAY_TAU_S
+    (outside the window: unknown)."""
+    n = 0
+    for m in range(pts.shape[0]):
+        i = int(math.floor(pts[m, 0] / h)) - o[0]
+        j = int(math.floor(pts[m, 1] / h)) - o[1]
+        k = int(math.floor(pts[m, 2] / h)) - o[2]
+        if not (0 <= i < shape[0] and 0 <= j < shape[1] and 0 <= k < shape[2]):
+            n += 1
+            continue
+        idx = _slot(i, j, k, r, shape)
+        if _value(score, t_seen, idx, t) >= THRESHOLD:
+            continue
+        if not (t - t_free[idx] < DECAY_TAU_S):
+            n += 1
+    return n
+
+
+@njit(**_OPT)
 def _clear_entering(score, t_seen, t_free, o_old, o_new, r_new, shape):
     """Empty the voxels that enter the window when it rolls from key o_old to o_new: per axis, the
     slab of the new window outside the old (all of it after a jump past the window)."""
@@ -247,6 +267,7 @@ class VoxelMap:
         v.occupied_keys(0.0, np.zeros(3), 2.0, 2.0)
         v.recentre(np.full(3, 3.0))
         v.forget(1.0)
+        v.unknown_count(np.zeros((1, 3)), 1.0)
         v.see_through(np.array([[1, 0, 0]]), np.zeros(3), np.eye(3), np.full((8, 8), np.inf), 4.0, 4.0, 4.0, 4.0,
                       0.2, 10.0, 0.0)
 
@@ -333,6 +354,15 @@ class VoxelMap:
         if idx is None:
             return False
         return t - self.t_free[idx] < DECAY_TAU_S and _value(self.score, self.t_seen, idx, t) < THRESHOLD
+
+    def unknown_count(self, pts_ned: np.ndarray, t: float) -> int:
+        """How many of the points (N, 3) NED are in unknown space: no ray passed their voxel within
+        DECAY_TAU_S and it is not occupied (`seen_free`'s complement, less what is known full);
+        outside the window, or before any data, all of them."""
+        pts = np.ascontiguousarray(np.asarray(pts_ned, float).reshape(-1, 3))
+        if self.o is None:
+            return len(pts)
+        return int(_unknown(self.score, self.t_seen, self.t_free, self.o, self.r, self.shape, self.h, pts, float(t)))
 
     def forget(self, t: float) -> int:
         """Zero the voxels whose score decayed below 5 % of the threshold; returns how many."""

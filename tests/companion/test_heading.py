@@ -122,18 +122,35 @@ def test_the_onboard_map_places_a_trunk_where_it_is_with_the_heading_9_5_deg_off
     assert worst_centre_error(boxes[False]) > 0.6
 
 
-def test_moving_outside_the_cameras_view_caps_the_routes_speed():
+def _mission_with_camera(vox=None):
+    """What Mission._view_cap reads: the camera's view (87 x 58 deg), the on-board voxel map and
+    the vehicle's radius (0.25 m)."""
+    from offboard.mission.runner import Mission
+    m = SimpleNamespace(onboard=SimpleNamespace(camera_hfov_rad=math.radians(87.0),
+                                                camera_vfov_rad=math.radians(58.0), vox=vox),
+                        ctl=SimpleNamespace(vehicle=SimpleNamespace(radius_m=0.25)),
+                        view_ticks={"outside": 0, "capped": 0})
+    m._unseen_ahead = lambda s, v: Mission._unseen_ahead(m, s, v)
+    return m
+
+
+def test_moving_outside_the_cameras_view_into_unknown_space_caps_the_routes_speed():
     """Mission._view_cap: the velocity within the camera's view (the body's x axis, 87 x 58 deg) or
     near it is not capped; well outside it (sideways, backwards, climbing steeply: past a
-    half-angle by 30 deg) it is held to VIEW_CRAWL_MPS; slower than that, or before a frame, no cap. The follower takes it as v_cap."""
+    half-angle by 30 deg) into space the map has not seen it is held to VIEW_CRAWL_MPS; slower
+    than that, or before a frame, no cap. The follower takes it as v_cap."""
     from offboard.mission.runner import VIEW_CRAWL_MPS, Mission
-    ob = SimpleNamespace(camera_hfov_rad=math.radians(87.0), camera_vfov_rad=math.radians(58.0))
+    from offboard.sense.voxmap import VoxelMap
     yaw = math.radians(30.0)
+    vox = VoxelMap(0.2)
+    vox.recentre(np.zeros(3))              # a map that has seen nothing yet
 
-    def cap(v_ned, cam=ob):
-        s = SimpleNamespace(v_ned=np.array(v_ned, float), has_attitude=True,
+    def cap(v_ned, m=None):
+        m = m or _mission_with_camera(vox)
+        s = SimpleNamespace(v_ned=np.array(v_ned, float), has_attitude=True, has_position=True,
+                            p_ned=np.zeros(3), t_pos_vehicle=10.0,
                             q_wxyz=frames.rot_to_quat(frames.rot_from_euler(0.0, 0.0, yaw)))
-        return Mission._view_cap(SimpleNamespace(onboard=cam), s)
+        return Mission._view_cap(m, s)
 
     ahead = [math.cos(yaw), math.sin(yaw), 0.0]
     assert cap([1.5 * x for x in ahead]) == math.inf
@@ -144,7 +161,23 @@ def test_moving_outside_the_cameras_view_caps_the_routes_speed():
     assert cap([0.9 * ahead[0], 0.9 * ahead[1], -0.8]) == math.inf        # 42 deg up: near the view
     assert cap([1.2 * ahead[0], 1.2 * ahead[1], -0.5]) == math.inf        # 23 deg up: in view
     assert cap([0.3 * x for x in side]) == math.inf               # a crawl already
-    assert cap([1.5 * x for x in side], SimpleNamespace(camera_hfov_rad=None, camera_vfov_rad=None)) == math.inf
+    no_frame = _mission_with_camera(vox)
+    no_frame.onboard.camera_hfov_rad = no_frame.onboard.camera_vfov_rad = None
+    assert cap([1.5 * x for x in side], no_frame) == math.inf
+    # the camera looked along the side earlier (rays from 0.5 m behind to 4 m out, a fan 4 m wide
+    # and high there): flying there is flying into seen space, not capped; backwards still is
+    u, n = np.array(side), np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    ends = np.array([4.0 * u + a * n + [0.0, 0.0, c] for a in np.linspace(-2.0, 2.0, 41)
+                     for c in np.linspace(-2.0, 2.0, 41)])
+    vox.carve(-0.5 * u, ends, 9.0, stop_short_m=0.2)
+    assert cap([1.5 * x for x in side]) == math.inf
+    assert cap([-1.5 * x for x in ahead]) == VIEW_CRAWL_MPS
+    # ... unless what it saw there is now occupied: known, so the law steers round it (no cap)
+    assert vox.unknown_count(2.0 * u[None, :], 10.0) == 0
+    vox.insert(np.array([2.0 * u]), 10.0)
+    assert vox.unknown_count(2.0 * u[None, :], 10.0) == 0
+    # ... and 30 s later it is forgotten (DECAY_TAU_S): unknown again
+    assert vox.unknown_count(1.0 * u[None, :], 45.0) == 1
 
 
 def test_the_follower_settles_at_no_more_than_its_cap():
