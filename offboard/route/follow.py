@@ -9,7 +9,8 @@ At each update, for the vehicle at p:
   D         the distance ahead at which the law's pull (pseudo-Huber, kp, L) balances its damping
             kv at v_lim: pull(D) = kv v_lim, capped at d_max;
   sigma_g   max(previous sigma_g, the farthest sample within sigma_p + max(D, look_m) in line of
-            sight of p): the route point aimed at;
+            sight of p): the route point aimed at (p inside a region the route may not enter,
+            where no line is clear: the route's first sample out of it);
   goal      D from p toward that point, or beyond it as far toward D as stays clear of the
             grown surfaces (the route's end itself once it is in sight within D); when the line
             to that point crosses a grown surface (the vehicle sagged below a roof's edge), the
@@ -27,6 +28,7 @@ import math
 import numpy as np
 
 from ..control import clearance
+from .grid import BLOCKED
 from .planner import Route, law_clearance, segment_law_clear
 from .search import segment_clear
 
@@ -90,6 +92,15 @@ class RouteFollower:
     def done(self) -> bool:
         return self.i_g == len(self.pts) - 1
 
+    def _blocked_at(self, p_ned) -> bool:
+        """p is in a BLOCKED voxel of the route's grid (a stall's marked region, or nearer a grown
+        surface than the route's clearance)."""
+        g = self.route.grid
+        if g is None:
+            return False
+        ijk = g.index(p_ned)
+        return g.inside(ijk) and bool(g.occ[ijk] == BLOCKED)
+
     def visible(self, p_ned, q_ned) -> bool:
         g = self.route.grid
         if g is not None and not segment_clear(g.occ, g.origin_ned, g.h, p_ned, q_ned, True):
@@ -124,8 +135,15 @@ class RouteFollower:
         D = pull_distance(self.v_lim, self.kp, self.L, self.kv, self.d_max)
         j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + max(D, self.look_m), side="right")) - 1
         j = max(self.i_g, min(n - 1, j))
-        while j > self.i_g and not self.visible(p, self.pts[j]):
-            j -= max(1, (j - self.i_g) // 4)
+        if self._blocked_at(p):        # inside a region the route may not enter: every grid line from
+            # here is blocked, so aim along the route to its first sample out of it (the planner's
+            # path leaves the region there). A replan after a stall starts inside the marked
+            # region (1 m from its centre, 1.5 m radius): the subgoal stayed at the route's start
+            # and the vehicle hovered there until the next stall (sensing studies, forest 31)
+            j = max(self.i_g, next((k for k in range(self.i_p, n) if not self._blocked_at(self.pts[k])), n - 1))
+        else:
+            while j > self.i_g and not self.visible(p, self.pts[j]):
+                j -= max(1, (j - self.i_g) // 4)
         if j != self.i_g:
             self.i_g = j
             self.switches += 1

@@ -60,3 +60,33 @@ def test_replanning_round_a_marked_region_takes_the_other_way():
         for t in np.linspace(0, 1, 200):
             q = a + t * (b - a)
             assert min(np.linalg.norm(q - mark), np.linalg.norm(q - other)) > 3.0 - 0.3   # a voxel's reach
+
+
+def test_a_replan_from_inside_the_marked_region_leads_out_of_it():
+    """After a stall the mission marks a 1.5 m region 1 m ahead on the route and replans from where
+    the vehicle is: inside it, where no line on the route's grid is clear. The follower then aims
+    along the new route to its first sample out of the region; before, its subgoal stayed at the
+    route's start (the vehicle's place) and the flight stalled again (sensing study, forest 31).
+    A point mass flown at 1 m/s toward the subgoal leaves the region and makes progress."""
+    from offboard.control import ObstacleSet
+    from offboard.mission.controller import fitted_margins
+    from offboard.route import RouteFollower
+    sc = load_scenario(CONFIGS / "scenarios" / "u_trap.yaml")
+    m = sc.map.with_ground_default(9.81)
+    s, g = m.from_map_frame(sc.start_map), m.from_map_frame(sc.goal_map)
+    growth, _ = fitted_margins(m, 0.75, [s, g])
+    obs = ObstacleSet.from_map(m, inflate_m=growth)
+    r0, _ = plan_for(m, 0.75, s, g)
+    mark = RouteFollower(r0, obs, kp=1.0, L=4.0, kv=2.0).ahead_ned(1.0)
+    r1, _ = plan_for(m, 0.75, s, g, avoid=[(mark, 1.5)])
+    f = RouteFollower(r1, obs, kp=1.0, L=4.0, kv=2.0)
+    assert f._blocked_at(s) and np.linalg.norm(s - mark) < 1.5      # the vehicle starts inside
+    p, rem0 = np.array(s, float), None
+    for _ in range(60):                                             # 6 s
+        goal = f.update(p)
+        rem0 = f.remaining_m if rem0 is None else rem0
+        d = goal - p
+        if np.linalg.norm(d) > 1e-9:
+            p = p + 0.1 * d / max(1.0, np.linalg.norm(d))
+    assert np.linalg.norm(p - mark) > 1.5 and f.i_g > 0
+    assert rem0 - f.remaining_m > 2.0, (rem0, f.remaining_m)
