@@ -468,13 +468,16 @@ class Mission:
     # estimate's heading error, a box's face refit a voxel nearer: the margin aborts of the
     # sensing studies came 0.01-0.02 m inside) gives way: the sensed objects are grown less, the
     # vehicle GIVE_WAY_SLACK_M outside them, so the law steers off instead of the flight ending.
-    # At most GIVE_WAY_MAX_M of the margin is given (and never to within 0.1 m of the radius):
+    # At most GIVE_WAY_MAX_M of the margin is given (and never to within 0.1 m of the radius; 0.3:
+    # a sensed object is placed from the estimate's own pose, so of the margin's 0.5 m for the
+    # estimate's error only its drift since the object was seen applies; at 0.15 two camera
+    # forests ended at a refit 0.05-0.11 m inside, a voxel's jump, both reach now):
     # deeper, the margin abort as before. The growth comes back at GIVE_WAY_RECOVER_MPS as the
     # vehicle leaves; it goes down only when a refit moves a surface in (never because the vehicle
     # flew closer), so at worst a vehicle pressed on a sensed surface flies with the margin less
     # GIVE_WAY_MAX_M. Sensing only: a map's obstacles keep the whole margin.
     GIVE_WAY_SLACK_M = 0.1
-    GIVE_WAY_MAX_M = 0.15
+    GIVE_WAY_MAX_M = 0.3
     GIVE_WAY_RECOVER_MPS = 0.2
 
     def _sensed_growth(self, s, m):

@@ -72,5 +72,16 @@ def test_a_surface_moving_in_by_a_little_gives_way_and_the_margin_comes_back():
 def test_a_surface_moving_in_deeper_than_the_give_is_not_given_way_to():
     f = _mission()
     _refit(f, 0.90)
-    assert _refit(f, 0.66) == MARGIN                         # 0.56 would be below 0.75 - 0.15
+    assert _refit(f, 0.50) == MARGIN                         # 0.40 would be below 0.75 - 0.3
     assert "give_way" not in f.onboard.counts                # the margin abort ends it, as before
+
+
+def test_a_voxels_jump_inside_is_given_way_to():
+    """Forests 14 and 89 of the camera study: a refit moved a trunk's face in by a voxel, the
+    vehicle 0.05-0.11 m inside the margin; at GIVE_WAY_MAX_M 0.15 the flights ended there. A refit
+    0.09 m inside now gives way (to 0.56)."""
+    f = _mission()
+    _refit(f, 0.90)
+    g = _refit(f, 0.66)
+    assert 0.5 <= g < 0.6 and f.onboard.counts["give_way"] == 1, g
+    assert _law(f) >= 0.05
