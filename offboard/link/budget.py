@@ -27,9 +27,10 @@ UPLINK_WARN, UPLINK_REFUSE = 0.5, 0.8     # setpoint stream as a share of the li
 # give it its own port.
 TRIM_ARRIVED, TRIM_RX_SHARE, TRIM_MIN_HZ, TRIM_AT_ASK = 0.8, 0.7, 0.9, 0.9
 ASK_MORE_MAX = 2.0        # then, still short of the target with room on the line: ask up to 2x it
+# every message the link reads (mavlink_link.py's dispatch; tests/link/test_link_units.py checks it)
 USED = frozenset({"HEARTBEAT", "ODOMETRY", "LOCAL_POSITION_NED", "ATTITUDE_QUATERNION", "EXTENDED_SYS_STATE",
-                  "COMMAND_ACK", "EVENT", "CURRENT_EVENT_SEQUENCE", "RESPONSE_EVENT_ERROR", "STATUSTEXT",
-                  "TIMESYNC", "PARAM_VALUE", "SYS_STATUS"})
+                  "DISTANCE_SENSOR", "GPS_GLOBAL_ORIGIN", "COMMAND_ACK", "EVENT", "CURRENT_EVENT_SEQUENCE",
+                  "RESPONSE_EVENT_ERROR", "STATUSTEXT", "TIMESYNC", "PARAM_VALUE", "SYS_STATUS"})
 
 
 def unused_streams(rates_hz: dict[str, float], asked_hz: dict[str, float], used=USED) -> list[str]:

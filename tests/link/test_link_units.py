@@ -50,6 +50,28 @@ def test_trim_only_unused_streams_when_starved():
     assert budget.to_trim(fine, asked, fine, 5000, 5760) == ["ATTITUDE", "VFR_HUD"]   # the line too full
 
 
+def test_the_trimmer_keeps_every_message_the_link_reads():
+    """budget.USED is every message kind mavlink_link.py's dispatch reads (`kind == "X"`, `kind in
+    (...)`), so trimming a starved serial line never switches one off: DISTANCE_SENSOR (the range
+    height, ~35 Hz) was missing and would have been trimmed."""
+    import ast
+    import inspect
+
+    from offboard.link import mavlink_link
+    read = set()
+    for node in ast.walk(ast.parse(inspect.getsource(mavlink_link))):
+        if isinstance(node, ast.Compare) and isinstance(node.left, ast.Name) and node.left.id == "kind":
+            for c in node.comparators:
+                for e in (c.elts if isinstance(c, ast.Tuple) else [c]):
+                    if isinstance(e, ast.Constant) and isinstance(e.value, str) and e.value != "BAD_DATA":
+                        read.add(e.value)
+    assert {"ODOMETRY", "DISTANCE_SENSOR", "HEARTBEAT"} <= read, read
+    assert read <= budget.USED, read - budget.USED
+    rates = {"DISTANCE_SENSOR": 35.0, "ATTITUDE": 45.0, "LOCAL_POSITION_NED": 10.0}
+    asked = {"LOCAL_POSITION_NED": 17.0, "ATTITUDE_QUATERNION": 17.0}
+    assert budget.to_trim(rates, asked, rates, 3000, 5760) == ["ATTITUDE"]
+
+
 def test_param_decoding_is_bytewise_for_integers():
     wire = struct.unpack("<f", struct.pack("<i", 921600))[0]
     assert decode_param(wire, 6) == 921600
