@@ -6,7 +6,6 @@ import json
 import sys
 import time
 
-from . import defaults
 from .mission import options
 
 
@@ -18,13 +17,6 @@ def _log_json(event: str, **kw) -> None:
 
 def _quiet_log(event: str, **kw) -> None:
     pass
-
-
-def _float(text: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -39,29 +31,18 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("daemon", help="long-running: takes goals over a local control socket")
     options.add_arguments(d, options.DAEMON)
 
+    # the daemon's clients, check and view: their own declarations, in the same place
     for name, hlp in (("goto", "send a goal to the daemon"), ("path", "send waypoints to the daemon, flown in turn"),
                       ("hold", "ask the daemon to hold"),
                       ("status", "print the daemon's status"), ("reload-map", "ask the daemon to reload its map")):
         c = sub.add_parser(name, help=hlp)
-        if name == "goto":
-            c.add_argument("goal", nargs=3, type=_float, metavar=("X", "Y", "Z"), help="goal, map frame")
-        if name == "path":
-            c.add_argument("waypoints", nargs="+", type=_float, metavar="X Y Z",
-                           help="waypoints, map frame: X1 Y1 Z1 X2 Y2 Z2 ... (each leg routed)")
-        options.add_option(c, options.DAEMON["control"], help="daemon control socket (default: $OFFBOARD_CONTROL "
-                                                               "or the daemon's default)")
-        c.add_argument("--timeout", type=_float, default=5.0)
+        options.add_arguments(c, options.CLIENT, skip=("command",) + (() if name == "goto" else ("goal",))
+                              + (() if name == "path" else ("waypoints",)))
 
     k = sub.add_parser("check", help="the preflight check alone: PX4's parameters against what offboard flight needs")
-    options.add_option(k, options.FLY["connect"], required=True, help="autopilot URL (udpin://..., serial:///dev/X:BAUD)")
-    for name in ("backend", "vehicle", "rate", "connect_timeout"):
-        options.add_option(k, options.FLY[name], **(
-            {"help": f"vehicle file whose envelope PX4's is compared with (default {defaults.VEHICLE})"}
-            if name == "vehicle" else {}))
-    k.add_argument("--json", metavar="FILE", help="write the report as JSON")
-
-    from .viewer.command import add_parser as add_view_parser
-    add_view_parser(sub)
+    options.add_arguments(k, options.CHECK)
+    v = sub.add_parser("view", help="write an interactive 3D replay (one offline HTML file) of a flight log")
+    options.add_arguments(v, options.VIEW)
 
     sub.add_parser("reproduce", help="in-process paper reproduction (offboard.reproduce)", add_help=False)
     sub.add_parser("bench", help="benchmarks (benchmarks.__main__)", add_help=False)
@@ -95,16 +76,16 @@ def main(argv: list[str] | None = None) -> int:
             return run_mission(o, log)
         if a.command == "view":
             from .viewer.command import run_view
-            return run_view(a)
+            return run_view(options.from_namespace(options.VIEW, a, options.ViewOptions))
         if a.command == "check":
             from .mission.onconnect import run_check
-            return run_check(a)
+            return run_check(options.from_namespace(options.CHECK, a, options.CheckOptions))
         if a.command == "daemon":
             from .daemon.journal import make_logger
             from .daemon.service import run_daemon
             return run_daemon(options.daemon_options(a), make_logger())
         from .daemon.client import run_client
-        return run_client(a)
+        return run_client(options.from_namespace(options.CLIENT, a, options.ClientOptions))
     except KeyboardInterrupt:
         print("offboard: interrupted", file=sys.stderr)
         return 130

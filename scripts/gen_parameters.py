@@ -17,7 +17,7 @@ from offboard.config.gains import GAINS
 from offboard.config.maps import BOUNDS, GROUND, MAP, OBSTACLES
 from offboard.config.scenarios import RUN, SCENARIO, TOLERANCE
 from offboard.config.vehicles import VEHICLE
-from offboard.mission.options import DAEMON, DAEMON_ONLY, FLIGHT, FLY, FLY_ONLY, MISSION_DROPS
+from offboard.mission.options import CHECK, CLIENT, DAEMON, DAEMON_ONLY, FLIGHT, FLY, FLY_ONLY, MISSION_DROPS, VIEW
 from offboard.tables import Table
 from sim.profile import PID, RATE_PID, SIM_QUAD, SIM_SATELLITE
 
@@ -54,14 +54,19 @@ SECTIONS = [
     ("Map file (`configs/maps/*.yaml`, formats 1 and 2, `offboard.config.load_map`)", [
         ("top level", MAP), ("`ground:` (format 2)", GROUND), ("`bounds:` (format 2)", BOUNDS)]
         + [(f"`obstacles[i]` with `type: {k}`", t) for k, t in OBSTACLES.items()]),
-    ("Command options (`offboard fly`, `mission`, `daemon`; `offboard.mission.options`)", [
+    ("Command options (`offboard fly`, `mission`, `daemon`, `check`, the daemon's clients, `view`; "
+     "`offboard.mission.options`)", [
         ("the flight's (`fly`, `mission` and `daemon`)",
          Table("flight", "The options every flying command takes; the daemon's `--config FILE` takes them as keys.",
                FLIGHT)),
         (f"`fly`'s own (`mission` takes them too, except {', '.join('`--' + n + '`' for n in MISSION_DROPS)}; "
          "its `--connect` is required)",
          Table("fly", FLY.doc, FLY_ONLY)),
-        ("`daemon`'s own", Table("daemon", DAEMON.doc, DAEMON_ONLY))]),
+        ("`daemon`'s own", Table("daemon", DAEMON.doc, DAEMON_ONLY)),
+        ("`check`", CHECK),
+        ("the daemon's clients (`goto`, `path`, `hold`, `status`, `reload-map`; `command` is the subcommand)",
+         CLIENT),
+        ("`view`", VIEW)]),
     ("Batch spec `runner_options` (docs/BATCH.md, `offboard.batch.spec`)", [
         (f"`runner: {k}`", t) for k, t in RUNNER_OPTIONS.items()]),
 ]

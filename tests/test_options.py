@@ -20,13 +20,28 @@ import pytest
 from offboard.batch import spec
 from offboard.cli import build_parser
 from offboard.mission import options as O
-from offboard.mission.options import DAEMON, FLY, DaemonOptions, FlyOptions
+from offboard.mission.options import (
+    CHECK,
+    CLIENT,
+    DAEMON,
+    FLY,
+    VIEW,
+    CheckOptions,
+    ClientOptions,
+    DaemonOptions,
+    FlyOptions,
+    ViewOptions,
+)
 from offboard.mission.runner import MissionConfig
 from offboard.tables import REQUIRED
 
 from .conftest import REPO
 
-COMMANDS = {"fly": (FLY, ()), "mission": (FLY, O.MISSION_DROPS), "daemon": (DAEMON, ())}
+COMMANDS = {"fly": (FLY, ()), "mission": (FLY, O.MISSION_DROPS), "daemon": (DAEMON, ()), "check": (CHECK, ()),
+            "view": (VIEW, ()), "goto": (CLIENT, ("command", "waypoints")), "path": (CLIENT, ("command", "goal")),
+            **{c: (CLIENT, ("command", "goal", "waypoints")) for c in ("hold", "status", "reload-map")}}
+RECORDS = ((FLY, FlyOptions, {}), (DAEMON, DaemonOptions, {"connect": "x"}), (CHECK, CheckOptions, {"connect": "x"}),
+           (CLIENT, ClientOptions, {"command": "status"}), (VIEW, ViewOptions, {"log": "x.csv"}))
 
 
 def _subparser(name: str) -> argparse.ArgumentParser:
@@ -42,10 +57,17 @@ def _flags(p: argparse.ArgumentParser) -> dict:
 @pytest.mark.parametrize("cmd", list(COMMANDS))
 def test_every_option_is_a_flag_and_every_flag_an_option(cmd):
     table, drops = COMMANDS[cmd]
-    acts = _flags(_subparser(cmd))
-    assert set(acts) == set(table.names) - set(drops), cmd
+    p = _subparser(cmd)
+    acts = _flags(p)
+    assert set(acts) == {o.name for o in table.params if not o.positional} - set(drops), cmd
+    args = {a.dest: a for a in p._actions if not a.option_strings}       # noqa: SLF001
+    assert set(args) == {o.name for o in table.params if o.positional} - set(drops), cmd
     for o in table.params:
         if o.name in drops:
+            continue
+        if o.positional:
+            assert o.doc in args[o.name].help and args[o.name].nargs == (3 if o.type == "float[3]" else "+"
+                                                                          if o.type == "list" else None), o.name
             continue
         a = acts[o.name]
         assert a.option_strings == [o.flag], o.name
@@ -61,20 +83,22 @@ def test_every_option_is_a_flag_and_every_flag_an_option(cmd):
 
 
 def test_the_records_are_generated_from_the_declaration():
-    for table, cls in ((FLY, FlyOptions), (DAEMON, DaemonOptions)):
+    for table, cls, required in RECORDS:
         fields = {f.name: f for f in dataclasses.fields(cls)}
         assert set(fields) == set(table.names)
         for o in table.params:
             if o.default is not REQUIRED:
                 assert fields[o.name].default == o.default, o.name
+        assert set(required) == {o.name for o in table.params if o.required}, cls
         with pytest.raises(dataclasses.FrozenInstanceError):
-            setattr(cls(**({"connect": "x"} if cls is DaemonOptions else {})), "rate", 1.0)
+            setattr(cls(**required), table.params[-1].name, 1.0)
 
 
 def test_every_option_has_a_parameters_row():
     text = (REPO / "docs" / "PARAMETERS.md").read_text()
     rows = set(re.findall(r"^\| `(--[a-z0-9-]+)` \|", text, re.M))
-    missing = [o.flag for t in (FLY, DAEMON) for o in t.params if o.flag not in rows]
+    missing = [o.flag for t in (FLY, DAEMON, CHECK, CLIENT, VIEW) for o in t.params
+               if (f"| `{o.flag}` |" not in text if o.positional else o.flag not in rows)]
     assert not missing, missing
     for t in spec.RUNNER_OPTIONS.values():
         for p in t.params:
@@ -117,6 +141,22 @@ def test_a_value_out_of_range_is_refused_naming_the_flag(o, capsys):
         o.max if o.max is not None else o.min + 1)
     a = build_parser().parse_args([*argv[:-1], str(good)])
     assert getattr(a, o.name) == good
+
+
+def test_the_other_commands_refuse_a_value_out_of_range_naming_the_flag(capsys):
+    """check, the daemon's clients and view parse through the same declaration: a bad number is
+    refused where it is parsed, naming the flag, exit 2 (view's --max-samples was an unchecked int)."""
+    for argv, flag in ((["view", "log.csv", "--max-samples", "1"], "--max-samples"),
+                       (["check", "--connect", "udpin://127.0.0.1:0", "--rate", "0"], "--rate"),
+                       (["goto", "1", "2", "x"], "'x' is not a number"), (["status", "--timeout", "0"], "--timeout")):
+        with pytest.raises(SystemExit) as ei:
+            build_parser().parse_args(argv)
+        assert ei.value.code == 2, argv
+        assert flag in capsys.readouterr().err, argv
+    o = O.from_namespace(CLIENT, build_parser().parse_args(["goto", "1", "-2", "3.5"]), ClientOptions)
+    assert (o.command, o.goal, o.waypoints, o.timeout) == ("goto", (1.0, -2.0, 3.5), (), 5.0)
+    o = O.from_namespace(CHECK, build_parser().parse_args(["check", "--connect", "udpin://127.0.0.1:0"]), CheckOptions)
+    assert o.vehicle == O.defaults.VEHICLE and o.rate == FLY["rate"].default
 
 
 def test_the_batch_spec_refuses_an_option_out_of_fly_range(tmp_path):

@@ -72,7 +72,7 @@ def settle_serial_streams(link, prog: str, log=None, quiet: bool = False) -> dic
     return r
 
 
-def run_check(a) -> int:
+def run_check(o) -> int:
     """`offboard check --connect URL`: the preflight alone. Prints one line per parameter, then the
     envelope; --json FILE writes the report. Exit 0 flyable, 14 refused, 3 no vehicle, 2 bad input."""
     import time
@@ -84,20 +84,20 @@ def run_check(a) -> int:
     from ..paths import resolve_config
     prog = "offboard check"
     try:
-        vehicle = load_vehicle(str(resolve_config("vehicles", a.vehicle or "px4_sih_quadx", "command line",
+        vehicle = load_vehicle(str(resolve_config("vehicles", o.vehicle, "command line",
                                                   "--vehicle")))
-        check_uplink(a.connect, a.rate, prog)
-        link = open_link(a.connect, a.backend)
+        check_uplink(o.connect, o.rate, prog)
+        link = open_link(o.connect, o.backend)
     except (ConfigError, LinkError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return exit_code(Outcome.CONFIG_ERROR) if isinstance(exc, ConfigError) else exit_code(Outcome.CONNECT_FAILED)
     try:
-        link.wait_heartbeat(a.connect_timeout)
+        link.wait_heartbeat(o.connect_timeout)
         t_end = time.monotonic() + 1.5        # SYS_STATUS (RC health) comes at ~1 Hz
         while getattr(link, "rc_healthy", True) is None and time.monotonic() < t_end:
             link.send_heartbeat_if_due()
             link.poll(0.05)
-        rep = preflight.run(link, vehicle, a.rate)
+        rep = preflight.run(link, vehicle, o.rate)
     except LinkError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return exit_code(Outcome.CONNECT_FAILED)
@@ -108,6 +108,6 @@ def run_check(a) -> int:
     print(rep.envelope_line())
     verdict = "REFUSED" if rep.refused else "flyable" + (f" ({len(rep.warnings)} warnings)" if rep.warnings else "")
     print(f"preflight: {verdict}")
-    if a.json:
-        write_json_atomic(a.json, {"url": a.connect, "vehicle": vehicle.name, **rep.as_dict()}, sort_keys=True)
+    if o.json:
+        write_json_atomic(o.json, {"url": o.connect, "vehicle": vehicle.name, **rep.as_dict()}, sort_keys=True)
     return exit_code(Outcome.PREFLIGHT_REFUSED) if rep.refused else 0

@@ -1,13 +1,14 @@
-"""The commands' options, declared once (issue 19): `fly` (and `mission`), the daemon, and what
-the batch's mavlink runner gives `fly`.
+"""The commands' options, declared once (issue 19): `fly` (and `mission`), the daemon, what the
+batch's mavlink runner gives `fly`, and the commands around a flight: `check`, the daemon's
+clients (`goto`, `path`, `hold`, `status`, `reload-map`) and `view`.
 
 Each option is an `Option`, a `Param` of offboard/tables.py (name, type, unit, range, default,
 one-line doc) with its command-line spelling (`--name-with-dashes`, metavar, repeat, const).
 From the declaration come: the argparse flags of offboard/cli.py (help text, default, range and
 choices checks; `add_arguments`), the frozen options records the commands run on (`FlyOptions`,
 `DaemonOptions`, made by `Table.dataclass`), the conversion of a parsed command line into them
-(`from_namespace`), the command line a `FlyOptions` stands for (`fly_argv`, the batch's mavlink
-runner), the batch spec's `runner_options` ranges (offboard/batch/spec.py) and the command
+(`from_namespace`; `CheckOptions`, `ClientOptions`, `ViewOptions` too), the command line a
+`FlyOptions` stands for (`fly_argv`, the batch's mavlink runner), the batch spec's `runner_options` ranges (offboard/batch/spec.py) and the command
 options' section of docs/PARAMETERS.md (scripts/gen_parameters.py).
 
 An option whose absence means "someone else decides" (the scenario, the vehicle file) has the
@@ -27,6 +28,7 @@ from .. import defaults
 from ..baselines.gains import METHODS
 from ..config.importers import DEFAULT_VOXEL_M
 from ..tables import REQUIRED, Param, Table
+from ..viewer.payload import DEFAULT_MAX_SAMPLES
 
 POINT = ("X", "Y", "Z")
 
@@ -36,17 +38,19 @@ class Option(Param):
     """A Param with its command-line spelling. `repeat`: the flag may be given again, each value
     appended (type `list`, elements of type `item`); a bool is a switch (store_true); a
     `float[3]` takes three numbers; `const`: the value of the flag given without one (nargs '?').
-    `absent`: what a None default means; `fallback`: the number it then comes to, if any."""
+    `absent`: what a None default means; `fallback`: the number it then comes to, if any;
+    `positional`: an argument, not a flag (a `float[3]` takes three numbers, a `list` one or more)."""
 
     item: str | None = None
     metavar: Any = None
     const: Any = None
     absent: str = ""
     fallback: Any = None
+    positional: bool = False
 
     @property
     def flag(self) -> str:
-        return "--" + self.name.replace("_", "-")
+        return self.name if self.positional else "--" + self.name.replace("_", "-")
 
     # -- for the docs and the help ------------------------------------------------------------
     def type_text(self) -> str:
@@ -262,10 +266,48 @@ DAEMON = Table("daemon", "`offboard daemon` (also its `--config FILE` keys): "
 FlyOptions = FLY.dataclass("FlyOptions", __name__)
 DaemonOptions = DAEMON.dataclass("DaemonOptions", __name__)
 
+# the commands around a flight: the preflight alone, the daemon's clients, the replay page
+CHECK = Table("check", "`offboard check`: `offboard.mission.options.CheckOptions`", (
+    dataclasses.replace(CONNECT, default=REQUIRED, absent="", doc="autopilot URL (udpin://..., serial:///dev/X:BAUD)"),
+    FLY["backend"],
+    dataclasses.replace(FLY["vehicle"], default=defaults.VEHICLE, absent="",
+                        doc="a bundled vehicle's name or a file, whose envelope PX4's is compared with"),
+    FLY["rate"],
+    FLY["connect_timeout"],
+    opt("json", "path", "", "write the report as JSON", metavar="FILE", absent="none"),
+))
+CLIENT_COMMANDS = ("goto", "path", "hold", "status", "reload-map")
+CLIENT = Table("client", "`offboard goto|path|hold|status|reload-map`: `offboard.mission.options.ClientOptions`", (
+    opt("command", "str", "", "what the daemon is asked", REQUIRED, choices=CLIENT_COMMANDS, positional=True),
+    opt("goal", "float[3]", "m", "goto: the goal, map frame", metavar=POINT, positional=True, absent="none"),
+    opt("waypoints", "list", "m", "path: waypoints, map frame, X1 Y1 Z1 X2 Y2 Z2 ... (each leg routed)", (),
+        item="float", metavar="X Y Z", positional=True),
+    dataclasses.replace(DAEMON["control"], absent="$OFFBOARD_CONTROL, else the daemon's default"),
+    opt("timeout", "float", "s", "seconds to wait for the daemon's reply", 5.0, min=0.0, gt=True),
+))
+VIEW = Table("view", "`offboard view`: `offboard.mission.options.ViewOptions`", (
+    opt("log", "path", "", "flight log CSV (offboard fly --log, offboard reproduce)", REQUIRED, positional=True),
+    opt("map", "str", "", "obstacle map", absent="the one the summary names"),
+    opt("summary", "path", "", "summary JSON", absent="X.json or X_summary.json beside X[_log].csv"),
+    opt("out", "path", "", "output HTML", absent="the log's name with .html"),
+    opt("frame", "str", "", "the log's frame, for a log that does not say it", choices=("ENU", "NED"),
+        absent="the log's"),
+    opt("max_samples", "int", "", "rows drawn at most", min=2, max=10 ** 7, fallback=DEFAULT_MAX_SAMPLES),
+))
+CheckOptions = CHECK.dataclass("CheckOptions", __name__)
+ClientOptions = CLIENT.dataclass("ClientOptions", __name__)
+ViewOptions = VIEW.dataclass("ViewOptions", __name__)
+
 
 # -- argparse --------------------------------------------------------------------------------------
 def add_option(p: argparse.ArgumentParser, o: Option, required: bool = False, **over) -> None:
     kw: dict = {"help": over.pop("help", o.help_text())}
+    if o.positional:
+        kw.update(type=o.converter(), metavar=o.metavar, choices=o.choices,
+                  nargs=3 if o.type == "float[3]" else "+" if o.type == "list" else None)
+        kw.update(over)
+        p.add_argument(o.flag, **{k: v for k, v in kw.items() if v is not None})
+        return
     if o.type == "bool":
         kw["action"] = "store_true"
     else:
@@ -351,5 +393,6 @@ def _text(x) -> str:
     return repr(float(x)) if isinstance(x, float) else str(x)
 
 
-__all__ = ["FLY", "DAEMON", "FlyOptions", "DaemonOptions", "Option", "add_arguments", "fly_options",
-           "daemon_options", "flight_options", "fly_argv"]
+__all__ = ["FLY", "DAEMON", "CHECK", "CLIENT", "VIEW", "FlyOptions", "DaemonOptions", "CheckOptions",
+           "ClientOptions", "ViewOptions", "Option", "add_arguments", "fly_options", "daemon_options",
+           "flight_options", "fly_argv"]

@@ -1,4 +1,6 @@
-"""`offboard view LOG.csv [--map M] [--summary S] [--out F.html]`: write a flight's replay page."""
+"""`offboard view LOG.csv [--map M] [--summary S] [--out F.html]`: write a flight's replay page.
+Its options are declared with the other commands' (offboard/mission/options.py `VIEW`): `run_view`
+takes any record with their names (the CLI's `ViewOptions`)."""
 from __future__ import annotations
 
 import sys
@@ -7,38 +9,28 @@ from pathlib import Path
 from .errors import ViewerError
 
 
-def add_parser(sub) -> None:
-    v = sub.add_parser("view", help="write an interactive 3D replay (one offline HTML file) of a flight log")
-    v.add_argument("log", help="flight log CSV (offboard fly --log, offboard reproduce)")
-    v.add_argument("--map", help="obstacle map (default: the one the summary names)")
-    v.add_argument("--summary", help="summary JSON (default: X.json or X_summary.json beside X[_log].csv)")
-    v.add_argument("--out", help="output HTML (default: the log's name with .html)")
-    v.add_argument("--frame", choices=("ENU", "NED"), help="the log's frame, for a log that does not say it")
-    v.add_argument("--max-samples", type=int, default=None, help="rows drawn at most (default 1200)")
-
-
-def run_view(a) -> int:
+def run_view(o) -> int:
     from .flightlog import read_csv, read_summary, sibling_summary
     from .page import write_replay
     from .scene import map_from_summary
     try:
-        log = read_csv(a.log)
-        spath = a.summary or sibling_summary(a.log)
+        log = read_csv(o.log)
+        spath = o.summary or sibling_summary(o.log)
         summary = read_summary(spath) if spath else None
-        if a.map:
+        if o.map:
             from ..config import ConfigError, load_map
             try:
-                m = load_map(a.map)
+                m = load_map(o.map)
             except ConfigError as exc:
                 raise ViewerError(str(exc)) from None
         else:
             m = map_from_summary(summary)
             if m is None:
                 print("offboard view: note: no map (pass --map FILE): obstacles not drawn", file=sys.stderr)
-        if a.max_samples is not None and a.max_samples < 2:
-            raise ViewerError(f"--max-samples {a.max_samples}: must be at least 2")
-        out = Path(a.out) if a.out else Path(a.log).with_suffix(".html")
-        info = write_replay(log, m, out, summary, frame=a.frame, max_samples=a.max_samples)
+        if o.max_samples is not None and o.max_samples < 2:
+            raise ViewerError(f"--max-samples {o.max_samples}: must be at least 2")
+        out = Path(o.out) if o.out else Path(o.log).with_suffix(".html")
+        info = write_replay(log, m, out, summary, frame=o.frame, max_samples=o.max_samples)
     except ViewerError as exc:
         print(f"offboard view: error: {exc}", file=sys.stderr)
         return 2
