@@ -455,8 +455,9 @@ class Mission:
         speed = float(np.linalg.norm(v_ned))
         u = np.asarray(v_ned, float) / speed
         r = float(self.ctl.vehicle.radius_m)
-        a = np.cross(u, [0.0, 0.0, 1.0])
-        a = a / np.linalg.norm(a) if np.linalg.norm(a) > 1e-6 else np.array([1.0, 0.0, 0.0])
+        a = np.cross(u, [0.0, 0.0, 1.0])         # across the velocity, horizontal (else north)
+        n_a = float(np.linalg.norm(a))
+        a = a / n_a if n_a > 1e-6 else np.array([1.0, 0.0, 0.0])
         b = np.cross(u, a)
         d = np.arange(VIEW_NEAR_M, VIEW_NEAR_M + r + speed * VIEW_AHEAD_S + 1e-9, 0.5 * vox.h)
         offs = np.array([[0.0, 0.0], [r, 0.0], [-r, 0.0], [0.0, r], [0.0, -r]])

@@ -27,8 +27,6 @@ def run_view(o) -> int:
             m = map_from_summary(summary)
             if m is None:
                 print("offboard view: note: no map (pass --map FILE): obstacles not drawn", file=sys.stderr)
-        if o.max_samples is not None and o.max_samples < 2:
-            raise ViewerError(f"--max-samples {o.max_samples}: must be at least 2")
         out = Path(o.out) if o.out else Path(o.log).with_suffix(".html")
         info = write_replay(log, m, out, summary, frame=o.frame, max_samples=o.max_samples)
     except ViewerError as exc:
