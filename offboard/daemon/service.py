@@ -62,6 +62,15 @@ class Daemon:
             self.logdir = LogDir(a.log_dir, a.log_dir_max_mb)
         self.recorder = None
         self.file_vehicle = self.inp.vehicle
+        # the law's and the route's kernels compile (or load from numba's cache) here, before
+        # `ready`: seconds on a cold cache, which inside the first goto held the control socket
+        # and the loop as long
+        self._make_controller()
+        if not a.no_route:
+            from ..mission.routing import warm_up_map
+            m = self.inp.obstacle_map
+            at = m.from_map_frame(np.array(a.start, float)) if a.start else np.array([0.0, 0.0, -2.0])
+            warm_up_map(m, safety_margin(self.fly, self.inp.vehicle), at)
 
     # -- link supervision --------------------------------------------------------------------
     def ensure_link(self) -> bool:
@@ -94,7 +103,7 @@ class Daemon:
             self.log("preflight_refused", refusals=[f.line() for f in exc.report.refusals])
             return
         self.inp.vehicle = preflight.apply(self.file_vehicle, self.preflight)
-        self.ctl = None                          # built again with this envelope
+        self._make_controller()                  # with this envelope (the kernels are warm)
         self.log("preflight", warnings=[f.line() for f in self.preflight.warnings],
                  envelope=self.preflight.envelope_line())
 

@@ -54,6 +54,17 @@ def warm_up_sensed() -> None:
         pass
 
 
+def warm_up_map(obstacle_map, margin_m: float, point_ned) -> None:
+    """Plan one short leg at `point_ned` on this map, so that the first route a flight asks for
+    finds the grid's and the search's kernels compiled: on a cold numba cache they took ~5 s
+    inside a daemon's first goto. A point inside an obstacle warms less; nothing is raised."""
+    p = np.asarray(point_ned, float)
+    try:
+        plan_for(obstacle_map, margin_m, p, p + np.array([0.5, 0.0, 0.0]))
+    except NoRouteError:
+        pass
+
+
 def _direction(m, p, i: int) -> np.ndarray:
     """Unit direction from p toward obstacle i's nearest surface point (minus the gradient of its
     exact distance, central differences)."""

@@ -6,6 +6,7 @@ import time
 import numpy as np
 import pytest
 
+from offboard.daemon.control import request
 from offboard.summary import FlightSummary
 
 from harness import CONFIGS, Gcs, Sim, assert_setpoints_clean, companion, daemon_client as client
@@ -17,17 +18,21 @@ FOREST_MAP = CONFIGS / "maps" / "forest.yaml"
 def start_daemon(sim, *extra):
     d = companion("daemon", "--connect", sim.connect, "--map", FOREST_MAP, "--vehicle", SIH,
                   "--start", -20, -20, 1, "--control", "tcp://127.0.0.1:0", *extra)
-    ready = d.wait_line(lambda x: x.get("event") == "ready", 20)
+    # ready comes after the law's and the route's kernels compile: ~19 s on a cold numba cache
+    ready = d.wait_line(lambda x: x.get("event") == "ready", 60)
     return d, ready["control"]
 
 
 def wait_status(addr, pred, timeout_s):
+    """Poll the daemon's status over its control socket, in this process: the CLI client (used
+    for every command the tests give) takes a process start, and in lockstep a 16 m flight's whole
+    `fly` phase once passed between two such polls (a loaded machine)."""
     end, st = time.monotonic() + timeout_s, None
     while time.monotonic() < end:
-        st = client(addr, "status")["status"]
+        st = request(addr, {"cmd": "status"}, 5.0)["status"]
         if pred(st):
             return st
-        time.sleep(0.3)
+        time.sleep(0.05)
     raise AssertionError(f"status never matched: {st}")
 
 

@@ -26,7 +26,7 @@ def test_a_daemon_goto_found_hovering_near_the_ground_climbs_first(tmp_path):
     d = companion("daemon", "--connect", sim.connect, "--lockstep", "--map", FOREST_MAP, "--vehicle", SIH,
                   "--start", -20, -20, 1, "--control", "tcp://127.0.0.1:0")
     try:
-        addr = d.wait_line(lambda x: x.get("event") == "ready", 20)["control"]
+        addr = d.wait_line(lambda x: x.get("event") == "ready", 60)["control"]
         assert daemon_client(addr, "goto", -18, -20, 3)["ok"]
         d.wait_line(lambda x: x.get("event") == "reached", 90)       # the daemon then holds there
     finally:

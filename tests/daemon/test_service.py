@@ -132,9 +132,9 @@ def test_journal_lines_notify_and_a_bounded_log_directory(tmp_path):
     d = subprocess.Popen([sys.executable, "-m", "offboard", "daemon", "--config", str(cfg)], cwd=ROOT, stderr=err,
                          stdout=subprocess.DEVNULL, env=env, start_new_session=True)
     try:
-        msgs = _recv_all(ns, lambda g: "READY=1" in g and g.count("WATCHDOG=1") >= 3, 30)
+        msgs = _recv_all(ns, lambda g: "READY=1" in g and g.count("WATCHDOG=1") >= 3, 60)   # READY after the kernels compile
         assert "READY=1" in msgs and msgs.count("WATCHDOG=1") >= 3, msgs
-        addr = _wait_event(err_path, "ready", 20)["control"]
+        addr = _wait_event(err_path, "ready", 60)["control"]
         for goal in ([-20, -17, 2], [-20, -14, 2], [-20, -11, 2]):
             assert _ask(addr, {"cmd": "goto", "goal": goal})["ok"]
             _wait_until(lambda: _ask(addr, {"cmd": "status"})["status"].get("reached"), 90)
@@ -213,7 +213,7 @@ def test_status_before_a_vehicle_reports_no_link(tmp_path):
     """No vehicle at all: the held requests are answered after the start window, saying so."""
     d = companion("daemon", "--connect", "udpin://127.0.0.1:0", "--map", FOREST_MAP, "--control", "tcp://127.0.0.1:0")
     try:
-        addr = d.wait_line(lambda x: x.get("event") == "ready", 20)["control"]
+        addr = d.wait_line(lambda x: x.get("event") == "ready", 60)["control"]
         st = _ask(addr, {"cmd": "status"})["status"]
         assert st["phase"] == "no_link" and st["link"] is False
     finally:

@@ -57,7 +57,7 @@ def test_live_view_marker_moves(tmp_path, chromium_page):
     try:
         d = companion("daemon", "--connect", sim.connect, "--map", FOREST, "--vehicle", VEHICLE,
                       "--start", -20, -20, 1, "--control", "tcp://127.0.0.1:0", "--lockstep", "--view", "0")
-        ready = d.wait_line(lambda x: x.get("event") == "ready", 30)
+        ready = d.wait_line(lambda x: x.get("event") == "ready", 60)
         port = ready["view_port"]
         assert ready["view"] == f"http://127.0.0.1:{port}/" and port > 0
         assert _listening_addresses(port) == {"0100007F"}, "the view must listen on 127.0.0.1 only"
