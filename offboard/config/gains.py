@@ -32,6 +32,8 @@ GAINS = Table("gains", "A gains file: the control law's gains (configs/gains/*.y
     _g("goal_saturation_m", "m", "pseudo-Huber goal potential radius L (0: the paper's quadratic)", 0.0),
     _g("observer_bw_radps", "rad/s", "companion: force observer bandwidth (0: off)", 0.0),
     _g("force_limit_n", "N", "companion: bound on the observer's force estimate", 0.0),
+    _g("map_transfer_s", "s", "companion: a sensed map's refit enters the rates over this time constant "
+       "(bumpless transfer; 0: at once)", 0.0),
     _g("velocity_blend_radps", "rad/s", "companion: crossover of the velocity blend (0: PX4's velocity)", 0.0),
     _g("k_yaw", "1/s", "companion: heading hold gain (0: yaw rate 0)", 0.0),
     _g("yaw_rate_max_radps", "rad/s", "companion: the heading hold's yaw-rate cap", 0.5),

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..control import (
     BlendState,
+    ControlLawError,
     LawParams,
     ObserverState,
     ObstacleSet,
@@ -88,6 +89,10 @@ class Controller:
         self.yaw_ref_rad: float | None = None
         self.yaw_rate_max_radps: float | None = None   # None: the gains' (a camera flight sets its own)
         self.heading_hold = gains.k_yaw > 0.0 and abs(abs(float(vehicle.thrust_axis_frd[2])) - 1.0) < 1e-9
+        self.transfer_s = float(gains.map_transfer_s)
+        self._prev_obstacles: ObstacleSet | None = None   # the law's obstacles before a refit (set_map)
+        self._omega_offset = np.zeros(3)                 # the refits' rate jumps, decaying (step)
+        self.transfers = 0                               # refits that entered through the transfer
         warm_up(self.params, self.obstacles)      # compile before any loop is timed
         clearance.warm_up(self.obstacles)         # the route's and the margin checks' queries
 
@@ -102,14 +107,20 @@ class Controller:
         """Back to the believed hover thrust (new flight); the force estimate is kept (same vehicle)."""
         self.u_n = self._u_start()
         self._blend = self.v_ned = None
+        self._prev_obstacles, self._omega_offset = None, np.zeros(3)
 
     def hold_heading(self, q_wxyz) -> None:
         """Hold the current heading from now on."""
         self.yaw_ref_rad = yaw_of(quat_to_rot(q_wxyz))
 
-    def set_map(self, obstacle_map, growth=None) -> None:
+    def set_map(self, obstacle_map, growth=None, transfer: bool = False) -> None:
         """A new map (the sensed one at each refit), every obstacle grown by the margin, or by
-        `growth` (one number per obstacle, clearances_ned's order: Mission._sensed_growth)."""
+        `growth` (one number per obstacle, clearances_ned's order: Mission._sensed_growth).
+        `transfer`: the change enters the rates bumplessly (step), when the gains' map_transfer_s
+        is > 0 and the controller has flown (several calls before a step: the first one's
+        obstacles are the ones the transfer starts from)."""
+        if transfer and self.transfer_s > 0.0 and self._prev_obstacles is None and self._blend is not None:
+            self._prev_obstacles = self.obstacles
         self.map, self._growth, self._ground = obstacle_map, None, None
         self.obstacles = inflated(obstacle_map, self.margin_m if growth is None else np.asarray(growth, float))
 
@@ -163,10 +174,34 @@ class Controller:
                                     P.observer_bw, P.f_hat_max)
         self._observing = observe_force
         cmd = self.command(p_ned, v_ned, R_ned_frd, goal_ned, dt_s)
+        omega = self._transfer(cmd.omega_frd, p_ned, v_ned, R_ned_frd, goal_ned, dt_s)
         self.u_n = self.mapper.integrate_thrust(self.u_n, cmd.u_dot, dt_s)
-        omega = cmd.omega_frd
         if self.heading_hold and self.yaw_ref_rad is not None:
             omega = heading_rates(omega, R_ned_frd, self.yaw_ref_rad, self.gains.k_yaw,
                                   self.yaw_rate_max_radps or self.gains.yaw_rate_max_radps)
         sp = self.mapper.setpoint(omega, self.u_n)   # u at the end of the period
         return Tick(sp, cmd, self.u_n, self.observer.d_hat_ned.copy(), yaw_of(R_ned_frd), v_ned)
+
+    def _transfer(self, omega_frd, p_ned, v_ned, R_ned_frd, goal_ned, dt_s: float) -> np.ndarray:
+        """Bumpless transfer of a refit (set_map with `transfer`): the law's rates on the new
+        obstacles, plus the jump the refit made (its rates on the previous obstacles, less those),
+        decaying with the time constant map_transfer_s. A sensed map is refitted every 40-90 ms
+        and each refit moves its boxes: the law's g_d jumps with them, and the rates jumped to
+        PX4's limit on the tick after a refit (real PX4 SITL, depth camera, no map:
+        docs/SENSING.md). The gyroscopic law only: a baseline's command may keep state."""
+        if self.transfer_s <= 0.0:
+            return omega_frd
+        self._omega_offset = self._omega_offset * float(np.exp(-dt_s / self.transfer_s))
+        prev, self._prev_obstacles = self._prev_obstacles, None
+        if prev is not None and self.method == "gyro":
+            new, self.obstacles = self.obstacles, prev
+            try:
+                before = self.command(p_ned, v_ned, R_ned_frd, goal_ned, dt_s).omega_frd
+            except ControlLawError:        # inside one of the old obstacles: the new map at once
+                before = None
+            finally:
+                self.obstacles = new
+            if before is not None:
+                self._omega_offset = self._omega_offset + (before - omega_frd)
+                self.transfers += 1
+        return omega_frd + self._omega_offset

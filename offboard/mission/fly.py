@@ -246,7 +246,8 @@ def run_fly(a: FlyOptions, log, labels: list | None = None) -> int:
         fields["method_stats"] = controller_stats(ctl)
         fields["range_height"] = mission.height.summary()
         if mission.onboard is not None:
-            fields["sensing"] = dict(mission.onboard.summary(), sense=a.sense, view_ticks=dict(mission.view_ticks))
+            fields["sensing"] = dict(mission.onboard.summary(), sense=a.sense, view_ticks=dict(mission.view_ticks),
+                                    map_transfers=int(mission.ctl.transfers))
         if mission.shown is not None:
             fields["obstacle_distance"] = mission.shown.summary()
         if route is not None:

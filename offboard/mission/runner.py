@@ -401,7 +401,7 @@ class Mission:
         if m is not None:
             self.map = m
             before = clearance.at(self.ctl.obstacles, s.p_ned, 1.0) if s.has_position else math.inf
-            self.ctl.set_map(m, self._sensed_growth(s, m))
+            self.ctl.set_map(m, self._sensed_growth(s, m), transfer=True)
             self._give_way(s, m, before)
             if self.follower is not None:
                 self.follower.obs = self.ctl.obstacles
@@ -521,7 +521,7 @@ class Mission:
         cnt["give_way_min_m"] = round(min(cnt.get("give_way_min_m", math.inf), want), 3)
         self.log("give_way", growth_m=round(want, 3), law_m=round(law, 3), t_mission=round(self.mission_t(), 3))
         g = self._growth_array(m, n)
-        self.ctl.set_map(m, g)
+        self.ctl.set_map(m, g, transfer=True)
         return g
 
     def _growth_array(self, m, n: int) -> np.ndarray:

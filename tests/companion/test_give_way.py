@@ -28,7 +28,7 @@ def _map_with_box(face_n: float):
 
 def _mission():
     ctl = SimpleNamespace(vehicle=SimpleNamespace(radius_m=RADIUS), obstacles=None)
-    ctl.set_map = lambda m, g=None: setattr(ctl, "obstacles", inflated(m, MARGIN if g is None else g))
+    ctl.set_map = lambda m, g=None, transfer=False: setattr(ctl, "obstacles", inflated(m, MARGIN if g is None else g))
     f = SimpleNamespace(margin=MARGIN, phase=FLY, onboard=SimpleNamespace(n_sensed=1, counts={}), ctl=ctl,
                         t=0.0, _g_sensed=MARGIN, _t_g_sensed=0.0, events=[])
     for k in ("GIVE_WAY_SLACK_M", "GIVE_WAY_MAX_M", "GIVE_WAY_RECOVER_MPS"):

@@ -22,6 +22,7 @@ observer_bw_radps: 1.0   # rad/s. Force observer: ~1 s to learn a hover-thrust o
 force_limit_n: 3.0       # N. 30 % of m g: a 15 % thrust-scale error, 2 deg of tilt error and 1.5 m/s of steady wind
 k_yaw: 1.0               # 1/s. Heading hold; PX4's yaw-rate loop has tau ~0.35 s (bandwidth ~2.9 rad/s)
 yaw_rate_max_radps: 0.5  # rad/s. Heading corrections never take the roll/pitch rates' share
+map_transfer_s: 0.1        # s. A sensed map's refit (every 40-90 ms) enters the rates over ~PX4's rate-loop time constant: on real PX4 the rates jumped to the limit the tick after a refit moved a box (docs/SENSING.md)
 velocity_blend_radps: 2.0  # rad/s. Velocity from PX4's position estimate below 0.3 Hz: EKF2's slow velocity bias (0.35 m/s rms east) cut to 0.17
 route_v_max_mps: 2.0     # m/s. The law's cruise with the goal far (kp L / kv)
 route_speed_per_m: 3.0   # 1/s. Route speed limit 0.3 + 3 s m/s, s the route's clearance to the grown surfaces ahead (docs/ENVELOPE.md): 2 /s flew 34 real-PX4 flights unsaturated but 14 % slower through the CI forests; 3 keeps the largest rate sent at 2.3 rad/s of 3.84 in every envelope scene
