@@ -264,7 +264,7 @@ def run_mavlink(f: dict, keep_log_dir: str | None = None) -> dict:
         outcome = Outcome.COLLISION.value if coll else Outcome(fly.outcome).value
         if keep_log_dir:
             Path(keep_log_dir).mkdir(parents=True, exist_ok=True)
-            for p in (log_path, summary_path, truth):
+            for p in (log_path, summary_path, truth, log_path.with_suffix(".sensed.npz")):
                 if p.exists():
                     shutil.copy(p, Path(keep_log_dir) / p.name)
         sensed = {}

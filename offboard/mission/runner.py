@@ -49,7 +49,10 @@ def _dist(a, b) -> float:
 
 
 LOW_START_M = 0.5          # a flight that starts lower than this above the ground climbs first
-FACE_VELOCITY_MPS = 0.5    # sensing with a camera: above this speed the nose follows the velocity
+FACE_VELOCITY_MPS = 0.5    # sensing with a camera: above this speed the nose follows the velocity,
+FACE_UNSEEN_MPS = 0.15     # ... and above this one too when it goes into space the map has not seen
+#                            (a sensed forest: the law slid sideways at 0.3-0.5 m/s, the nose on the
+#                            subgoal, into a trunk 60-90 deg off it that was never seen)
 VIEW_CRAWL_MPS = 0.5       # sensing with a camera: the route's speed while moving outside its view
 VIEW_SLACK_RAD = math.radians(30.0)   # ... well outside it: past each half-angle by this (at the edge
 #                               the law steers round what it sees; held there, 9 of 83 forests failed)
@@ -409,15 +412,26 @@ class Mission:
         if self.face_travel and s.has_position and self.phase in (CLIMB, FLY):
             # the camera looks where the vehicle goes: along its horizontal velocity once it moves
             # (the law's way round an obstacle is not the line to the subgoal: a trunk at the edge
-            # of the view was seen 0.5 m away), else toward the subgoal (climbing: the goal)
-            v = np.asarray(s.v_ned, float)[:2] if s.v_ned is not None else np.zeros(2)
-            aim = self.goal_ned if self.phase == CLIMB else self.target_ned
-            d = v if float(np.hypot(*v)) > FACE_VELOCITY_MPS else np.asarray(aim, float)[:2] - s.p_ned[:2]
-            if float(np.hypot(*d)) > (1e-6 if d is v else 1.0):
+            # of the view was seen 0.5 m away) or, slower, moves into unseen space; else toward
+            # the subgoal (climbing: the goal)
+            d, along = self._camera_aim(s)
+            if float(np.hypot(*d)) > (1e-6 if along else 1.0):
                 self.ctl.yaw_ref_rad = math.atan2(float(d[1]), float(d[0]))
             self.ctl.yaw_rate_max_radps = CAMERA_YAW_RATE_RADPS
             if self.follower is not None:
                 self.follower.v_cap = self._view_cap(s)
+
+    def _camera_aim(self, s) -> tuple[np.ndarray, bool]:
+        """(north, east) the nose turns to, and whether that is the horizontal velocity: above
+        FACE_VELOCITY_MPS, or above FACE_UNSEEN_MPS into space the map has not seen; else the
+        subgoal (climbing: the goal)."""
+        v = np.asarray(s.v_ned, float)[:2] if s.v_ned is not None else np.zeros(2)
+        speed = float(np.hypot(*v)) if np.all(np.isfinite(v)) else 0.0
+        if speed > FACE_VELOCITY_MPS or (
+                speed > FACE_UNSEEN_MPS and self._unseen_ahead(s, np.array([v[0], v[1], 0.0]))):
+            return v, True
+        aim = self.goal_ned if self.phase == CLIMB else self.target_ned
+        return np.asarray(aim, float)[:2] - np.asarray(s.p_ned, float)[:2], False
 
     def _view_cap(self, s) -> float:
         """The route's speed while the vehicle moves well outside the camera's view (past a

@@ -50,6 +50,10 @@ def rectangles(cells, h, min_fill, max_depth):
     """(R, 6) rows (centre_n, centre_e, u_n, u_e, half_u, half_w) covering the cells (M, 2) int:
     the principal axes of the cells' centres, split at the median along u while a segment of
     more than 6 cells fills less than `min_fill` of its rectangle (at most `max_depth` times).
+    A segment whose cells leave an empty band across it (wider than 1.5 voxels, either axis:
+    after a split, two walls of a corridor side by side) is cut there instead, at any depth: the
+    median along u never separates them, and their one rectangle filled the corridor between.
+    A component is 8-connected, so only its splits' segments can have such a band.
     Rows in depth-first order, the lower half first."""
     m = cells.shape[0]
     xs = np.empty(m)
@@ -59,9 +63,11 @@ def rectangles(cells, h, min_fill, max_depth):
         ys[i] = (cells[i, 1] + 0.5) * h
     out = np.empty((m, 6))
     n_out = 0
-    st_lo = np.empty(4 * max_depth + 4, np.int64)     # a stack of segments [lo, hi) of xs/ys
-    st_hi = np.empty(4 * max_depth + 4, np.int64)
-    st_d = np.empty(4 * max_depth + 4, np.int64)
+    cap = m + 4 * max_depth + 4                      # a stack of segments [lo, hi) of xs/ys: one
+    st_lo = np.empty(cap, np.int64)                  # pending sibling per level, and a level per
+    st_hi = np.empty(cap, np.int64)                  # split (each takes a cell or more)
+    st_d = np.empty(cap, np.int64)
+    pw = np.empty(m)
     st_lo[0], st_hi[0], st_d[0] = 0, m, 0
     top = 1
     pu = np.empty(m)
@@ -98,20 +104,31 @@ def rectangles(cells, h, min_fill, max_depth):
         for i in range(lo, hi):
             dx, dy = xs[i] - cx, ys[i] - cy
             a, b = dx * ux + dy * uy, dx * wx + dy * wy
-            pu[i] = a
+            pu[i], pw[i] = a, b
             lo_u, hi_u, lo_w, hi_w = min(lo_u, a), max(hi_u, a), min(lo_w, b), max(hi_w, b)
         lo_u, hi_u, lo_w, hi_w = lo_u - pad_u, hi_u + pad_u, lo_w - pad_w, hi_w + pad_w
         area = (hi_u - lo_u) * (hi_w - lo_w)
-        if depth < max_depth and n > 6 and n * h * h < min_fill * area:
-            cut = np.median(pu[lo:hi])
+        if n > 6 and n * h * h < min_fill * area:
+            proj, cut, grow = pu, math.nan, 1
+            best = 1.5                                   # voxels: an empty band this wide, or more
+            for k in range(2):
+                pk = pw if k == 0 else pu
+                sk = np.sort(pk[lo:hi])
+                step = h * ((abs(wx) + abs(wy)) if k == 0 else (abs(ux) + abs(uy)))
+                for i in range(1, n):
+                    if (sk[i] - sk[i - 1]) / step > best:
+                        best, proj, cut, grow = (sk[i] - sk[i - 1]) / step, pk, 0.5 * (sk[i - 1] + sk[i]), 0
+            if cut != cut and depth < max_depth:
+                cut = np.median(pu[lo:hi])
             na = 0
-            for i in range(lo, hi):
-                if pu[i] <= cut:
-                    na += 1
+            if cut == cut:
+                for i in range(lo, hi):
+                    if proj[i] <= cut:
+                        na += 1
             if 0 < na < n:                       # a stable partition: the lower half first
                 ia, ib = lo, lo + na
                 for i in range(lo, hi):
-                    if pu[i] <= cut:
+                    if proj[i] <= cut:
                         tx[ia], ty[ia] = xs[i], ys[i]
                         ia += 1
                     else:
@@ -119,8 +136,8 @@ def rectangles(cells, h, min_fill, max_depth):
                         ib += 1
                 for i in range(lo, hi):
                     xs[i], ys[i] = tx[i], ty[i]
-                st_lo[top], st_hi[top], st_d[top] = lo + na, hi, depth + 1
-                st_lo[top + 1], st_hi[top + 1], st_d[top + 1] = lo, lo + na, depth + 1
+                st_lo[top], st_hi[top], st_d[top] = lo + na, hi, depth + grow
+                st_lo[top + 1], st_hi[top + 1], st_d[top + 1] = lo, lo + na, depth + grow
                 top += 2
                 continue
         mu, mw = 0.5 * (lo_u + hi_u), 0.5 * (lo_w + hi_w)

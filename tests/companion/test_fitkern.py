@@ -72,6 +72,35 @@ def test_an_l_shaped_wall_splits_into_two_rectangles_and_a_diagonal_stays_one():
     assert len(rows) == 1 and abs(abs(rows[0, 2]) - math.sqrt(0.5)) < 1e-12
 
 
+def _inside(rows, pt):
+    """Rows of `rectangles` whose rectangle holds the point (north, east), m."""
+    hits = []
+    for r in rows:
+        d, u = np.asarray(pt) - r[0:2], r[2:4]
+        w = np.array([-u[1], u[0]])
+        if abs(d @ u) <= r[4] and abs(d @ w) <= r[5]:
+            hits.append(r)
+    return hits
+
+
+def test_a_corridors_walls_are_cut_apart_and_no_rectangle_fills_the_corridor():
+    # corridor_turn's first scan: a back wall and the two side walls 3 m apart, one component
+    # (they meet at the corners). The median along the walls never parted the two sides: a
+    # rectangle at the split depth spanned the corridor, with the vehicle inside it.
+    u_shape = np.array([[0, j] for j in range(16)] + [[i, 0] for i in range(1, 30)]
+                       + [[i, 15] for i in range(1, 30)], np.int64)
+    rows = fitkern.rectangles(u_shape, H, 0.45, 3)
+    for i in range(3, 30):                                       # along the corridor's middle
+        assert not _inside(rows, ((i + 0.5) * H, 7.5 * H)), (i, rows)
+    assert all(r[5] < 2 * H or r[4] < 2 * H for r in rows)       # each rectangle is one wall's
+    two = np.array([[i, 0] for i in range(20)] + [[i, 12] for i in range(20)], np.int64)
+    rows = fitkern.rectangles(two, H, 0.45, 0)                   # at any depth, even none
+    assert len(rows) == 2 and not _inside(rows, (10 * H, 6 * H))
+    thick = np.array([[i, j] for i in range(20) for j in (0, 1, 3)], np.int64)   # one empty row:
+    rows = fitkern.rectangles(thick, H, 0.45, 0)                 # fills enough, left whole
+    assert len(rows) == 1
+
+
 def test_an_outline_circle_finds_a_voxelized_trunk_and_refuses_a_line():
     for r_m in (0.3, 0.5, 0.9):
         rv = r_m / H

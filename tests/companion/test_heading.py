@@ -180,6 +180,33 @@ def test_moving_outside_the_cameras_view_into_unknown_space_caps_the_routes_spee
     assert vox.unknown_count(1.0 * u[None, :], 45.0) == 1
 
 
+def test_the_nose_follows_a_slow_slide_into_unseen_space_and_not_into_seen_space():
+    """Mission._camera_aim: above FACE_VELOCITY_MPS the nose follows the velocity; slower (above
+    FACE_UNSEEN_MPS) only into space the map has not seen, else it stays on the subgoal. Sensed
+    forest 10 (bundled simulator, depth camera): the law slid sideways at 0.3-0.5 m/s with the nose
+    on the subgoal, into a trunk 60-90 deg off it that the camera never saw (a collision)."""
+    from offboard.mission.runner import FACE_UNSEEN_MPS, FACE_VELOCITY_MPS, FLY, Mission
+    from offboard.sense.voxmap import VoxelMap
+    vox = VoxelMap(0.2)
+    vox.recentre(np.zeros(3))
+    m = _mission_with_camera(vox)
+    m.phase, m.target_ned, m.goal_ned = FLY, np.array([10.0, 0.0, -1.5]), np.array([10.0, 0.0, -1.5])
+
+    def aim(v_ned):
+        s = SimpleNamespace(v_ned=np.array(v_ned, float), has_position=True, p_ned=np.array([0.0, 0.0, -1.5]),
+                            t_pos_vehicle=10.0)
+        d, along = Mission._camera_aim(m, s)
+        return np.round(d / np.linalg.norm(d), 6).tolist(), along
+
+    assert aim([0.0, 0.35, 0.0]) == ([0.0, 1.0], True)          # a slow slide east, unseen: east
+    assert aim([0.0, 1.0, 0.0]) == ([0.0, 1.0], True)           # fast: along it, seen or not
+    assert aim([0.0, 0.5 * FACE_UNSEEN_MPS, 0.0]) == ([1.0, 0.0], False)   # hovering: the subgoal
+    assert FACE_UNSEEN_MPS < 0.35 < FACE_VELOCITY_MPS
+    ends = np.array([[a, 4.0, c] for a in np.linspace(-2.0, 2.0, 41) for c in np.linspace(-3.5, 0.5, 41)])
+    vox.carve(np.array([0.0, -0.5, -1.5]), ends, 9.0, stop_short_m=0.2)     # it looked east before
+    assert aim([0.0, 0.35, 0.0]) == ([1.0, 0.0], False)         # seen: the nose stays on the subgoal
+
+
 def test_the_follower_settles_at_no_more_than_its_cap():
     from offboard.config.maps import empty_map
     from offboard.control import ObstacleSet
