@@ -23,7 +23,7 @@ from ..link.rangefinder import RangeHeight
 from ..outcome import Outcome
 from ..spin import DEFAULT_SPIN_S
 from .clock import LockstepClock, LockstepStall, RealtimeClock
-from .controller import Controller
+from .controller import MARGIN_SLACK_M, Controller
 from .options import FLY as FLY_OPTIONS
 from .progress import ProgressMonitor
 
@@ -503,12 +503,13 @@ class Mission:
         n = self.onboard.n_sensed
         t = self.mission_t()
         dt, self._t_g_sensed = max(0.0, t - self._t_g_sensed), t
-        if g >= self.margin:
-            return None
-        d = float(np.min(m.clearances_ned(s.p_ned)[-n:])) if n and s.has_position else math.inf
-        # no nearer than the slack, in the law's distance (up to 0.05 m under the true one for a box)
-        self._g_sensed = min(self.margin, g + self.GIVE_WAY_RECOVER_MPS * dt, max(g, d - self.GIVE_WAY_SLACK_M - 0.05))
-        return None if self._g_sensed >= self.margin else self._growth_array(m, n)
+        if g < self.margin:
+            d = float(np.min(m.clearances_ned(s.p_ned)[-n:])) if n and s.has_position else math.inf
+            # no nearer than the slack, in the law's distance (up to 0.05 m under the true one for a box)
+            self._g_sensed = min(self.margin, g + self.GIVE_WAY_RECOVER_MPS * dt,
+                                 max(g, d - self.GIVE_WAY_SLACK_M - 0.05))
+        arr = self._growth_array(m, n)
+        return None if np.all(arr >= self.margin) else arr
 
     def _give_way(self, s, m, before: float):
         """After a refit that brought a grown surface in on the vehicle (the law's distance down
@@ -539,8 +540,14 @@ class Mission:
         return g
 
     def _growth_array(self, m, n: int) -> np.ndarray:
+        """Per obstacle: the margin; the sensed ones _g_sensed, and no more than leaves the goal
+        MARGIN_SLACK_M outside them (as fitted_margins does for a map's): the wall 1 m behind
+        double_pillar's goal, fitted 0.42 m from it (its box and the estimate's error), held the
+        vehicle 0.8-1.5 m short of the goal until the stall monitor ended the flight."""
         g = np.full(len(m.clearances_ned(np.zeros(3))), float(self.margin))
-        g[len(g) - n:] = self._g_sensed
+        if n:
+            c = m.clearances_ned(np.asarray(self.goal_ned, float))[len(g) - n:]
+            g[len(g) - n:] = np.minimum(self._g_sensed, np.maximum(0.0, c - MARGIN_SLACK_M))
         return g
 
     SENSED_REPLAN_EVERY_S = 1.0   # at most one replan on what was sensed this often (mission time)

@@ -30,7 +30,7 @@ def _mission():
     ctl = SimpleNamespace(vehicle=SimpleNamespace(radius_m=RADIUS), obstacles=None)
     ctl.set_map = lambda m, g=None, transfer=False: setattr(ctl, "obstacles", inflated(m, MARGIN if g is None else g))
     f = SimpleNamespace(margin=MARGIN, phase=FLY, onboard=SimpleNamespace(n_sensed=1, counts={}), ctl=ctl,
-                        t=0.0, _g_sensed=MARGIN, _t_g_sensed=0.0, events=[])
+                        t=0.0, _g_sensed=MARGIN, _t_g_sensed=0.0, events=[], goal_ned=np.array([-20.0, 0.0, -2.0]))
     for k in ("GIVE_WAY_SLACK_M", "GIVE_WAY_MAX_M", "GIVE_WAY_RECOVER_MPS"):
         setattr(f, k, getattr(Mission, k))
     f.mission_t = lambda: f.t
@@ -85,3 +85,21 @@ def test_a_voxels_jump_inside_is_given_way_to():
     g = _refit(f, 0.66)
     assert 0.5 <= g < 0.6 and f.onboard.counts["give_way"] == 1, g
     assert _law(f) >= 0.05
+
+
+def test_a_sensed_object_near_the_goal_grows_no_more_than_leaves_the_goal_outside():
+    """Mission._growth_array: as fitted_margins does for a map's obstacles, a sensed object grows
+    no more than leaves the goal MARGIN_SLACK_M outside it (double_pillar with no map: the wall
+    behind the goal, fitted 0.42 m from it, held the vehicle 0.8-1.5 m short until it stalled)."""
+    from offboard.mission.controller import MARGIN_SLACK_M
+    f = _mission()
+    m = _map_with_box(2.0)                                   # the box's near face 2 m north
+    f.goal_ned = np.array([1.6, 0.0, -2.0])                  # the goal 0.4 m in front of it
+    s = SimpleNamespace(has_position=True, p_ned=np.array([0.0, 0.0, -2.0]))
+    g = Mission._sensed_growth(f, s, m)
+    assert g is not None and abs(g[-1] - (0.4 - MARGIN_SLACK_M)) < 1e-9 and np.all(g[:-1] == MARGIN)
+    f.ctl.set_map(m, g)
+    # the law can get there: outside the grown box (its distance runs up to 0.05 m under the true one)
+    assert clearance.at(f.ctl.obstacles, f.goal_ned, 1.0) >= MARGIN_SLACK_M - 0.05
+    f.goal_ned = np.array([-20.0, 0.0, -2.0])                # a goal far from it: the whole margin
+    assert Mission._sensed_growth(f, s, m) is None
