@@ -750,6 +750,7 @@ class Mission:
                              "landed" if landed else "landing not finished in time")
 
     MAX_REPLANS = 2
+    MAX_REPLANS_SENSING = 6   # sensing: each stall's replan also plans on what was seen since
     STALL_REGION_M = 1.5      # the region marked after a stall: this radius, about 1 m ahead on the route
 
     def _stalled(self, s) -> bool:
@@ -769,14 +770,22 @@ class Mission:
         near_goal = mark is not None and _dist(mark, self.goal_ned) < self.STALL_REGION_M + self.cfg.pos_tol_m
         # a stall with the goal itself inside the region to mark is no route's fault (a force holds
         # the vehicle off the goal, e.g. wind the force observer cannot take): no replan, stalled
-        if f is not None and self.replan is not None and self.report.replans < self.MAX_REPLANS and not near_goal:
+        sensing = self.onboard is not None
+        limit = self.MAX_REPLANS_SENSING if sensing else self.MAX_REPLANS
+        if f is not None and self.replan is not None and self.report.replans < limit and not near_goal:
             self._avoid.append((mark, self.STALL_REGION_M))
             try:
                 self.follower = self.replan(np.array(s.p_ned, float), list(self._avoid))
             except ValueError as exc:          # NoRouteError: nothing left round the stall
-                self._abort_with_hold(Outcome.STALLED, f"stalled {remaining:.1f} m from the goal and no route "
-                                      f"round it ({exc})")
-                return True
+                # sensing: the region may close the one way seen (a corridor is 3 m wide): plan
+                # on what is seen now without it; a map's flight has learnt nothing new
+                self._avoid.pop()
+                follower = _replan(self.replan, np.array(s.p_ned, float), list(self._avoid)) if sensing else None
+                if follower is None:
+                    self._abort_with_hold(Outcome.STALLED, f"stalled {remaining:.1f} m from the goal and no route "
+                                          f"round it ({exc})")
+                    return True
+                self.follower = follower
             self.report.replans += 1
             self.progress.reset()
             self._t_route = -1e9

@@ -12,7 +12,10 @@ import numpy as np
 from .. import geometry as geo
 from ..config.maps import ObstacleMap, plane_prim
 
-CEILING_ABOVE_M = 2.0    # over the highest of the flight's given points (start, via, goal)
+CEILING_ABOVE_M = 1.5    # over the highest of the flight's given points (start, via, goal): the
+#                          vehicle's centre stays a margin (0.75 m) under it, so within 0.75 m of the
+#                          heights it scans. At 2.0 a U-trap flight that replanned its way out for
+#                          106 s passed 0.27 m in truth under the lid 1.5 m over the scan height.
 NAME = "unseen above (planar sensor)"
 
 

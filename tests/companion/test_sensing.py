@@ -278,14 +278,14 @@ def test_bad_sensor_input_is_dropped_counted_and_never_an_obstacle_at_the_vehicl
 
 def test_a_planar_sensor_flies_under_a_ceiling_over_the_flights_heights():
     """Nothing above the scanned height is known (offboard/sense/unseen.py): the law gets a plane
-    2 m over the highest given point, free space below it."""
+    1.5 m over the highest given point, free space below it."""
     from offboard.config.maps import empty_map
     from offboard.sense.unseen import NAME, with_unseen_ceiling
     m = empty_map("NED")
     lid = with_unseen_ceiling(m, [np.array([0.0, 0.0, -1.5]), None, np.array([10.0, 0.0, -3.0])])
     assert len(lid.prims) == len(m.prims) + 1 and lid.prims.label[-1] == NAME
-    assert lid.clearance_ned(np.array([5.0, 5.0, -3.0])) == pytest.approx(2.0)      # 2 m under it
-    assert lid.clearance_ned(np.array([5.0, 5.0, -5.5])) < 0                        # above: inside
+    assert lid.clearance_ned(np.array([5.0, 5.0, -3.0])) == pytest.approx(1.5)      # 1.5 m under it
+    assert lid.clearance_ned(np.array([5.0, 5.0, -5.0])) < 0                        # above: inside
     assert with_unseen_ceiling(m, [None]) is m
 
 
@@ -294,14 +294,17 @@ def test_the_planar_sensor_does_not_climb_into_the_u_traps_lid(tmp_path):
     """The U-trap with no map on the planar sensor: its lid (3.0 m up, over the U) is at no height
     the sensor scans. Before the ceiling over the flight's heights the law went up along the back
     wall it saw and met the lid (a crash in the simulator); now it does not get there, whatever
-    else the flight does."""
-    summary = tmp_path / "s.json"
+    else the flight does: the body stays clear of every surface in truth by more than half the
+    estimator's 0.5 m (a ceiling 2 m over the scan height let a long flight pass 0.27 m under it)."""
+    from offboard.batch.runners import _truth_min_clearance
+    summary, truth = tmp_path / "s.json", tmp_path / "truth.csv"
     r = subprocess.run([sys.executable, "-m", "offboard", "fly", "--scenario", "u_trap", "--sense", "range",
-                        "--estimator", "px4_sih", "--quiet", "--summary", str(summary)],
+                        "--estimator", "px4_sih", "--quiet", "--summary", str(summary), "--sim-truth-log", str(truth)],
                        capture_output=True, text=True, timeout=300, cwd=REPO)
     assert "Traceback" not in r.stderr, r.stderr[-2000:]
     s = FlightSummary.read(summary).to_json_dict()
     assert s["outcome"] != "crashed" and s["collisions"] == 0 and s["sim"]["collisions"] == 0, s["reason"]
+    assert _truth_min_clearance(truth, 0.25) > 0.25 + 0.25, s["reason"]
 
 
 @pytest.mark.slow

@@ -90,3 +90,59 @@ def test_a_replan_from_inside_the_marked_region_leads_out_of_it():
             p = p + 0.1 * d / max(1.0, np.linalg.norm(d))
     assert np.linalg.norm(p - mark) > 1.5 and f.i_g > 0
     assert rem0 - f.remaining_m > 2.0, (rem0, f.remaining_m)
+
+
+def _stalling_mission(sensing: bool, closes_the_way: bool):
+    """What Mission._stalled reads, at a stall 10 m from the goal: `replan` finds no route round
+    the newly marked region when `closes_the_way` (a corridor), and one without it."""
+    from types import SimpleNamespace
+
+    from offboard.mission.runner import Mission
+    from offboard.route import NoRouteError
+
+    class Progress:
+        min_progress_m, window_s = 0.5, 8.0
+
+        def update(self, t, remaining, tol):
+            return True                            # a stall at every check
+
+        def reset(self):
+            pass
+
+    f = SimpleNamespace(follower=SimpleNamespace(remaining_m=10.0, ahead_ned=lambda d: np.array([1.0, 0.0, -1.5]),
+                                                 route=SimpleNamespace(waypoints_ned=[0, 1], length_m=10.0)),
+                        progress=Progress(), cfg=SimpleNamespace(pos_tol_m=0.5), goal_ned=np.array([10.0, 0.0, -1.5]),
+                        map=SimpleNamespace(to_map_frame=lambda p: p), report=SimpleNamespace(stalls=[], replans=0),
+                        onboard=object() if sensing else None, _avoid=[], aborted=[], _t_route=0.0, events=[])
+    for k in ("MAX_REPLANS", "MAX_REPLANS_SENSING", "STALL_REGION_M"):
+        setattr(f, k, getattr(Mission, k))
+    f.mission_t = lambda: 0.0
+    f.log = lambda event, **kw: f.events.append(event)
+    f._abort_with_hold = lambda outcome, why: f.aborted.append((outcome.value, why))
+
+    def replan(p, avoid):
+        if closes_the_way and avoid:
+            raise NoRouteError("no collision-free route on the 0.25 m grid (3 voxels searched)")
+        return SimpleNamespace(remaining_m=10.0, ahead_ned=lambda d: np.array([1.0, 0.0, -1.5]),
+                               route=SimpleNamespace(waypoints_ned=[0, 1, 2], length_m=11.0))
+    f.replan = replan
+    return f
+
+
+def test_a_sensing_stall_whose_marked_region_closes_the_way_replans_on_what_is_seen():
+    """Mission._stalled: the region marked after a stall (1.5 m) can close a corridor, the one way
+    seen; a sensing flight then replans on what it has seen since, without that region (and
+    stalls up to MAX_REPLANS_SENSING times); a map's flight, which has learnt nothing new, stops."""
+    from offboard.mission.runner import Mission
+    s = type("S", (), {"has_position": True, "p_ned": np.zeros(3)})()
+    f = _stalling_mission(sensing=True, closes_the_way=True)
+    assert Mission._stalled(f, s) is False and not f.aborted
+    assert f.report.replans == 1 and f._avoid == [] and len(f.follower.route.waypoints_ned) == 3
+    for _ in range(Mission.MAX_REPLANS_SENSING - 1):
+        assert Mission._stalled(f, s) is False
+    assert Mission._stalled(f, s) is True and f.aborted[-1][0] == "stalled"
+    assert f.report.replans == Mission.MAX_REPLANS_SENSING > Mission.MAX_REPLANS
+    m = _stalling_mission(sensing=False, closes_the_way=True)
+    assert Mission._stalled(m, s) is True and "no route round it" in m.aborted[-1][1]
+    m = _stalling_mission(sensing=False, closes_the_way=False)
+    assert [Mission._stalled(m, s) for _ in range(Mission.MAX_REPLANS + 1)] == [False] * Mission.MAX_REPLANS + [True]
