@@ -179,6 +179,8 @@ class OnboardMap:
         keys = self.vox.occupied_keys(t, s.p_ned, self.radius_m, math.inf if self.extrude else self.band_m)
         boxes = objects.fit(keys, self.vox.h, self.ground_z, extrude=self.extrude,
                             top_z_ned=float(s.p_ned[2]) - self.band_m, bottom_z_ned=float(s.p_ned[2]) + self.band_m)
+        if len(boxes) and not self.extrude:
+            boxes = self._up_into_unknown(boxes, t, float(s.p_ned[2]) - self.band_m)
         if self.keep_history:
             self.history.append((t, np.array(s.p_ned, float), (keys + 0.5) * self.vox.h, boxes, self.t_mission,
                                  0.0 if self.heading is None else self.heading.d_rad))
@@ -190,6 +192,36 @@ class OnboardMap:
             m = dataclasses.replace(m, prims=geo.PrimArrays.concat([m.prims, boxes]))
         self.update_ms.append(1e3 * (time.perf_counter() - w0))
         return m
+
+    def _up_into_unknown(self, boxes, t: float, z_top_ned: float):
+        """Each upright box whose top has unknown space above it (no ray passed there lately and
+        nothing is known in it: most of five points over its top face, a voxel up) goes up
+        through that space, voxel by voxel, to the band's top: what is not seen is not free. A
+        trunk seen from 1.7 to 3.5 m (the 60 deg camera, its vertical view +-20 deg) was a box
+        with a top, and the law climbed at 40 deg over it into the trunk's unseen part (degraded
+        camera, forest 59: a contact in truth). A top seen from above, or seen past, stays."""
+        h = self.vox.h
+        centre, half = boxes.center.copy(), boxes.half.copy()
+        grown = 0
+        for i in range(len(boxes)):
+            ax = boxes.axes[i]
+            if abs(ax[2, 2]) < 0.999:                 # not upright
+                continue
+            top = centre[i, 2] - half[i, 2]
+            ru, rw = 0.5 * (half[i, 0] + boxes.radius[i]), 0.5 * (half[i, 1] + boxes.radius[i])
+            foot = np.array([[0.0, 0.0], [ru, 0.0], [-ru, 0.0], [0.0, rw], [0.0, -rw]])
+            xy = centre[i, :2] + foot[:, :1] * ax[:2, 0] + foot[:, 1:] * ax[:2, 1]
+            z, new_top = top - 0.5 * h, top
+            while z > z_top_ned and self.vox.unknown_count(np.column_stack([xy, np.full(5, z)]), t) >= 3:
+                new_top, z = z - 0.5 * h, z - h
+            if new_top < top:
+                bottom = centre[i, 2] + half[i, 2]
+                centre[i, 2], half[i, 2] = 0.5 * (new_top + bottom), 0.5 * (bottom - new_top)
+                grown += 1
+        if not grown:
+            return boxes
+        self.counts["up_into_unknown"] = self.counts.get("up_into_unknown", 0) + grown
+        return dataclasses.replace(boxes, center=centre, half=half)
 
     def write_history(self, path) -> None:
         """The record of every update (docs/SENSING.md "The record"): an .npz with t (U,) vehicle

@@ -80,6 +80,30 @@ def test_returns_become_voxels_and_a_column_of_them_one_box():
     assert len(vm.occupied(200.0)) == 0                              # decayed after ~7 time constants
 
 
+def test_a_box_with_unknown_space_over_its_top_goes_up_through_it():
+    """OnboardMap._up_into_unknown: a trunk seen from 1 to 3 m (the camera's view ends there) is not
+    a box with a top: over it nothing was seen, so it goes up to the band's top (6 m here). Where
+    rays passed over its top (seen past it), the top stays. Degraded camera, forests 59, 83, 98:
+    the law climbed over such a top into the trunk's unseen part (contacts in truth)."""
+    from types import SimpleNamespace
+
+    from offboard.sense.onboard import OnboardMap
+    vm = VoxelMap(0.2)
+    z = np.linspace(-2.99, -1.01, 30)
+    vm.insert(np.column_stack([np.full(30, 2.05), np.full(30, 0.05), z]), t=0.0)
+    b = objects.fit(vm.occupied_keys(0.0), vm.h, ground_z_ned=0.0)
+    me = SimpleNamespace(vox=vm, counts={})
+    up = OnboardMap._up_into_unknown(me, b, 0.0, -6.0)
+    assert up.center[0][2] - up.half[0][2] == pytest.approx(-6.0, abs=0.2)        # to the band's top
+    assert up.center[0][2] + up.half[0][2] == pytest.approx(0.0)                 # the bottom as it was
+    assert me.counts["up_into_unknown"] == 1
+    ends = np.array([[6.0, y, -3.0 - dz] for y in np.linspace(-1.0, 1.0, 21) for dz in np.linspace(0.1, 3.0, 30)])
+    vm.carve(np.array([-2.0, 0.0, -3.0]), ends, 0.0, stop_short_m=0.2)          # looked past its top
+    me.counts.clear()
+    same = OnboardMap._up_into_unknown(me, b, 0.0, -6.0)
+    assert same is b and not me.counts
+
+
 def test_a_trunk_under_its_canopy_and_an_l_shaped_wall_are_four_boxes():
     h, K = 0.2, []
     for i in range(-3, 4):
