@@ -48,19 +48,17 @@ def warm_up_sensed() -> None:
                          np.array([[0.3, 0.3, 1.5]]), np.zeros(1), ("warm-up",))
     import dataclasses
     m = dataclasses.replace(m, prims=box)
-    try:
-        plan_for(m, 0.3, np.array([0.0, 0.0, -1.5]), np.array([4.0, 0.0, -1.5]))
-    except NoRouteError:
-        pass
+    warm_up_map(m, 0.3, np.array([0.0, 0.0, -1.5]), np.array([4.0, 0.0, -1.5]))
 
 
-def warm_up_map(obstacle_map, margin_m: float, point_ned) -> None:
-    """Plan one short leg at `point_ned` on this map, so that the first route a flight asks for
-    finds the grid's and the search's kernels compiled: on a cold numba cache they took ~5 s
-    inside a daemon's first goto. A point inside an obstacle warms less; nothing is raised."""
+def warm_up_map(obstacle_map, margin_m: float, point_ned, to_ned=None) -> None:
+    """Plan one short leg from `point_ned` (to `to_ned`, else 0.5 m north) on this map, so that the
+    first route a flight asks for finds the grid's and the search's kernels compiled: on a cold
+    numba cache they took ~5 s inside a daemon's first goto. A point inside an obstacle warms
+    less; nothing is raised."""
     p = np.asarray(point_ned, float)
     try:
-        plan_for(obstacle_map, margin_m, p, p + np.array([0.5, 0.0, 0.0]))
+        plan_for(obstacle_map, margin_m, p, p + np.array([0.5, 0.0, 0.0]) if to_ned is None else to_ned)
     except NoRouteError:
         pass
 
