@@ -32,6 +32,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="lockstep: poll this long for the next setpoint before blocking, while a core "
                          f"is free (0: always block; default {DEFAULT_SPIN_S * 1e6:g})")
     ap.add_argument("--truth-log", default=None, metavar="FILE.csv", help="write the truth log here")
+    ap.add_argument("--exit-with-parent", action="store_true",
+                    help="exit when the process that started it is gone (the companion's launcher sets it)")
     ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="set a PX4 parameter")
     ap.add_argument("--estimator", choices=ESTIMATORS, default=None,
                     help="what telemetry reports: the truth (off) or truth + PX4 EKF2-like errors "
@@ -134,7 +136,8 @@ def main(argv=None) -> int:
                         sense=args.sense, sensor_port=args.sensor_port, sensor_noise=args.sensor_noise,
                         sensor_dropout=args.sensor_dropout,
                         sensor_latency_s=None if args.sensor_latency_ms is None else args.sensor_latency_ms / 1000.0,
-                        sensor_fov_deg=args.sensor_fov, sensor_rate_hz=args.sensor_rate, sensor_seed=args.sensor_seed)
+                        sensor_fov_deg=args.sensor_fov, sensor_rate_hz=args.sensor_rate, sensor_seed=args.sensor_seed,
+                        exit_with_parent=args.exit_with_parent)
         sim = Simulator(cfg)
     except ConfigError as exc:
         print(f"offboard-sim: error: {exc}", file=sys.stderr)

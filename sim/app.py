@@ -20,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 import select
 import time
 from dataclasses import dataclass, field
@@ -62,6 +63,7 @@ class SimConfig:
     lockstep: bool = False
     lockstep_spin_s: float = DEFAULT_SPIN_S      # lockstep: poll this long before blocking (offboard.spin)
     truth_log: str | None = None
+    exit_with_parent: bool = False               # exit once the starting process is gone (reparented)
     host: str = "127.0.0.1"
     api_port: int = 14540
     api_listen: int = 14580
@@ -320,8 +322,14 @@ class Simulator:
             polled[:] = select.select(socks, [], [], 0)[0]
             return bool(polled)
 
+        ppid0, t_ppid = os.getppid(), wall0
         while not self.stop:
             now = time.monotonic()
+            if self.cfg.exit_with_parent and now - t_ppid >= 0.5:
+                t_ppid = now
+                if os.getppid() != ppid0:      # the companion that started it is gone: so is its vehicle
+                    print(json.dumps({"event": "parent_gone", "ppid": ppid0}), flush=True)
+                    break
             for lk in faulty:
                 lk.flush_out(now)
             if self.cfg.lockstep:

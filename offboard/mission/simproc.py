@@ -68,7 +68,8 @@ class SimProcess:
     def __init__(self, args: list | None = None, **options):
         if args is None:
             args = sim_args(**options)
-        self.args = [sys.executable, "-m", "sim", *[str(a) for a in args]]
+        # the simulator goes when this process does (a companion killed with -9 left it waiting)
+        self.args = [sys.executable, "-m", "sim", *[str(a) for a in args], "--exit-with-parent"]
         self.proc: subprocess.Popen | None = None
         self.ready: dict | None = None
         self.summary: dict | None = None
