@@ -229,7 +229,7 @@ class Daemon:
         self.mission.queue_legs(legs[1:])
         self.mission.progress = ProgressMonitor(inp.gains.stall_window_s, inp.gains.stall_progress_m)
         if legs[0][1] is not None:
-            def replan(p_ned, avoid):
+            def replan(p_ned, avoid, _sensed=None):      # the daemon flies no sensor: its own map
                 from ..mission.inputs import follower_for
                 from ..mission.routing import plan_for
                 r, _ = plan_for(inp.obstacle_map, safety_margin(self.fly, inp.vehicle), p_ned, self.mission.goal_ned,

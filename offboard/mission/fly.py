@@ -222,9 +222,10 @@ def run_fly(a: FlyOptions, log, labels: list | None = None) -> int:
             mission.set_path(list(zip(points, followers)))
         if route is not None:
 
-            def replan(p_ned, avoid, _margin=safety_margin(a, inp.vehicle)):
+            def replan(p_ned, avoid, obstacle_map=None, _margin=safety_margin(a, inp.vehicle)):
                 from .routing import plan_for  # on what is known now: the prior map and what was sensed
-                r, _ = plan_for(mission.map, _margin, p_ned, goal_ned, avoid=avoid)
+                m = mission.map if obstacle_map is None else obstacle_map
+                r, _ = plan_for(m, _margin, p_ned, goal_ned, avoid=avoid)
                 return follower_for(r, ctl, inp.gains)
             mission.replan = replan
         _install_signals(mission)

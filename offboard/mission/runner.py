@@ -61,12 +61,16 @@ VIEW_NEAR_M = 0.3          # ... from this far out (the camera's 0.2 m minimum r
 VIEW_UNKNOWN_FRAC = 0.1    # ... more than this share of it unknown
 CAMERA_YAW_RATE_RADPS = 1.0   # sensing with a camera: the nose turns this fast (the gains' 0.5 left a
 #                               trunk 54 deg off the nose while the vehicle flew at it)
+SENSED_BRAKE_MPS2 = 2.0    # sensing: the route's clearance limit falls no faster (RouteFollower.brake_mps2)
+#                            an object sensed beside the route pulls the limit down in one refit, and
+#                            the law brakes as hard as the step asks: 1.9 -> 1.3 m/s in a tick, rates
+#                            saturated 0.4 s later (camera forest 12). 2 m/s^2 is ~12 deg of tilt
 
 
-def _replan(replan, p_ned, avoid):
+def _replan(replan, p_ned, avoid, obstacle_map=None):
     """A new follower, or None when there is no route on what is known now."""
     try:
-        return replan(p_ned, avoid)
+        return replan(p_ned, avoid, obstacle_map)
     except ValueError:                  # NoRouteError
         return None
 
@@ -100,6 +104,7 @@ class MissionConfig:
     land_timeout_s: float = 60.0
     takeoff_alt_m: float = 2.0               # climb height when no start point is given
     ground_touch_m: float = 0.1              # in flight, an estimate this near the ground is a ground contact
+    sinking_guard_m: float = 0.25            # ... this near, sinking under its aim: a hand-over (_sinking)
     route_update_s: float = 0.1              # the route follower's subgoal is re-chosen at most this often
 
 
@@ -158,7 +163,7 @@ class Mission:
         self._interrupt: str | None = None
         self._held_since: float | None = None   # dwell timer of the climb / goal criteria
         self.follower = None           # optional route.RouteFollower: the law's goal is its subgoal
-        self.replan = None             # optional callable(p_ned, avoid) -> RouteFollower (raises NoRouteError)
+        self.replan = None             # optional callable(p_ned, avoid, map or None) -> RouteFollower (raises NoRouteError)
         self.progress = ProgressMonitor()
         self._avoid: list = []         # (centre NED, radius) regions marked after stalls
         self.view_ticks = {"outside": 0, "capped": 0}   # camera: ticks moving well outside its view, and capped
@@ -407,7 +412,8 @@ class Mission:
             self.ctl.set_map(m, self._sensed_growth(s, m), transfer=True)
             self._give_way(s, m, before)
             if self.follower is not None:
-                self.follower.obs = self.ctl.obstacles
+                self.follower.rescore(self.ctl.obstacles)
+                self.follower.brake_mps2 = SENSED_BRAKE_MPS2
                 self._replan_if_blocked(s)
         if self.face_travel and s.has_position and self.phase in (CLIMB, FLY):
             # the camera looks where the vehicle goes: along its horizontal velocity once it moves
@@ -569,14 +575,21 @@ class Mission:
                 or not self.follower.blocked_ahead()):
             return
         self._t_sensed_replan = t
-        p, avoid = np.array(s.p_ned, float), list(self._avoid)
+        p, avoid, m = np.array(s.p_ned, float), list(self._avoid), self._route_map(s)
         if self.clock.lockstep:
-            self._take_replan(_replan(self.replan, p, avoid))
+            self._take_replan(_replan(self.replan, p, avoid, m))
             return
-        job = threading.Thread(target=lambda: setattr(job, "result", _replan(self.replan, p, avoid)), daemon=True)
+        job = threading.Thread(target=lambda: setattr(job, "result", _replan(self.replan, p, avoid, m)), daemon=True)
         job.result = None
         self._replan_job = job
         job.start()
+
+    def _route_map(self, s):
+        """What a replan plans on: sensing, the on-board map's wider memory (OnboardMap.route_map);
+        else None (the replan's own map)."""
+        if self.onboard is None or not s.has_position:
+            return None
+        return self.onboard.route_map(s.p_ned, float(s.t_pos_vehicle))
 
     def _take_replan(self, f) -> None:
         key = "replans" if f is not None else "replans_failed"
@@ -584,7 +597,7 @@ class Mission:
         if f is None or self.follower is None:
             return
         f.obs = self.ctl.obstacles
-        self.follower = f
+        self.follower = f.carry(self.follower)
         self._t_route = -1e9
 
     def _stop_and_classify(self, why: str) -> None:
@@ -620,6 +633,10 @@ class Mission:
                 self.report.crash = {"companion": f"ground contact in flight: {why}"}
                 self._abort_with_hold(Outcome.CRASHED, f"ground contact in flight: {why}", neutral=False)
                 return True
+            if h is not None and self._sinking(s, h):
+                self._abort_with_hold(Outcome.CLEARANCE, f"sinking {h:.2f} m above the ground, under the route's "
+                                      f"floor, with its aim {self._aim_above(s):.2f} m up: Hold")
+                return True
         if not self.clock.lockstep and s.age_s(now_wall) > self.cfg.stale_s:
             self._stop_and_classify(f"telemetry {s.age_s(now_wall):.2f} s old")
             return True
@@ -627,6 +644,23 @@ class Mission:
                 self.clock.now() - self._t_first_offboard > self.cfg.t_max_s and not self.cfg.hold_at_goal:
             self._abort_with_hold(Outcome.TIMEOUT, f"goal not reached within {self.cfg.t_max_s:g} s")
         return False
+
+    SINK_MPS = 0.05            # a descent faster than this is sinking
+    AIM_ABOVE_M = 0.2          # ... with the law's aim at least this far above the vehicle
+
+    def _aim_above(self, s) -> float:
+        return float(s.p_ned[2]) - float(np.asarray(self.target_ned, float)[2])
+
+    def _sinking(self, s, h: float) -> bool:
+        """The vehicle sinks near the ground under an aim well above it (the law is not holding
+        its height: the route's floor is 0.5 m): hand over before the ground does it. Seen once,
+        with no map, in a wall's gap the depth camera had seen only high up: the law crept down
+        at 0.2-0.3 m/s, 0.6 m under its subgoal, to a ground contact (the envelope's floor
+        brakes a descent by v^2, which is weak at creeping speeds)."""
+        v = s.v_ned
+        if h >= self.cfg.sinking_guard_m or v is None or not np.isfinite(v[2]) or float(v[2]) <= self.SINK_MPS:
+            return False
+        return self._aim_above(s) >= self.AIM_ABOVE_M
 
     def _crashed(self, s, why: str, now_wall: float) -> None:
         """Disarmed while airborne: the vehicle's own last words (an EVENT or STATUSTEXT of the last
@@ -775,17 +809,19 @@ class Mission:
         if f is not None and self.replan is not None and self.report.replans < limit and not near_goal:
             self._avoid.append((mark, self.STALL_REGION_M))
             try:
-                self.follower = self.replan(np.array(s.p_ned, float), list(self._avoid))
+                self.follower = self.replan(np.array(s.p_ned, float), list(self._avoid),
+                                            self._route_map(s)).carry(f)
             except ValueError as exc:          # NoRouteError: nothing left round the stall
                 # sensing: the region may close the one way seen (a corridor is 3 m wide): plan
                 # on what is seen now without it; a map's flight has learnt nothing new
                 self._avoid.pop()
-                follower = _replan(self.replan, np.array(s.p_ned, float), list(self._avoid)) if sensing else None
+                follower = (_replan(self.replan, np.array(s.p_ned, float), list(self._avoid), self._route_map(s))
+                            if sensing else None)
                 if follower is None:
                     self._abort_with_hold(Outcome.STALLED, f"stalled {remaining:.1f} m from the goal and no route "
                                           f"round it ({exc})")
                     return True
-                self.follower = follower
+                self.follower = follower.carry(f)
             self.report.replans += 1
             self.progress.reset()
             self._t_route = -1e9
@@ -805,7 +841,7 @@ class Mission:
         now = self.clock.now()
         f.obs = self.ctl.obstacles                 # the law's surfaces (rebuilt when margins are fitted)
         if now - self._t_route >= self.cfg.route_update_s:
-            f.update(s.p_ned)
+            f.update(s.p_ned, now)
             self._t_route = now
         return f.subgoal_ned
 

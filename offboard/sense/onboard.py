@@ -16,6 +16,7 @@ from .voxmap import VoxelMap
 
 GROUND_BAND_M = 0.25     # returns this close to the known ground are the ground (the map has it already)
 MIN_RETURN_M = 0.2       # a return nearer the sensor than this (or its own minimum) is no obstacle
+ROUTE_RADIUS_M = 14.0    # a replan plans on the objects this far out (the law steers on radius_m's)
 
 
 class OnboardMap:
@@ -176,11 +177,7 @@ class OnboardMap:
         if self.counts["updates"] % 50 == 0:
             self._forget_due = True    # drops only voxels far below the threshold: not the law's map
         self._t_next = t + self.every_s
-        keys = self.vox.occupied_keys(t, s.p_ned, self.radius_m, math.inf if self.extrude else self.band_m)
-        boxes = objects.fit(keys, self.vox.h, self.ground_z, extrude=self.extrude,
-                            top_z_ned=float(s.p_ned[2]) - self.band_m, bottom_z_ned=float(s.p_ned[2]) + self.band_m)
-        if len(boxes) and not self.extrude:
-            boxes = self._up_into_unknown(boxes, t, float(s.p_ned[2]) - self.band_m)
+        keys, boxes = self._objects(s.p_ned, t, self.radius_m)
         if self.keep_history:
             self.history.append((t, np.array(s.p_ned, float), (keys + 0.5) * self.vox.h, boxes, self.t_mission,
                                  0.0 if self.heading is None else self.heading.d_rad))
@@ -192,6 +189,26 @@ class OnboardMap:
             m = dataclasses.replace(m, prims=geo.PrimArrays.concat([m.prims, boxes]))
         self.update_ms.append(1e3 * (time.perf_counter() - w0))
         return m
+
+    def _objects(self, p_ned, t: float, radius_m: float):
+        """(occupied voxel keys, one box per object) within radius_m horizontally and the band."""
+        keys = self.vox.occupied_keys(t, p_ned, radius_m, math.inf if self.extrude else self.band_m)
+        z = float(p_ned[2])
+        boxes = objects.fit(keys, self.vox.h, self.ground_z, extrude=self.extrude,
+                            top_z_ned=z - self.band_m, bottom_z_ned=z + self.band_m)
+        if len(boxes) and not self.extrude:
+            boxes = self._up_into_unknown(boxes, t, z - self.band_m)
+        return keys, boxes
+
+    def route_map(self, p_ned, t: float):
+        """The map a replan plans on: the prior plus the objects the grid holds within
+        ROUTE_RADIUS_M (the law steers on those within radius_m). The route remembers what the
+        law no longer sees: with 6 m, a courtyard's back wall seen from 8 m away was free space
+        to the next replan, and the route led back to it."""
+        _, boxes = self._objects(np.asarray(p_ned, float), float(t), ROUTE_RADIUS_M)
+        if not len(boxes):
+            return self.base
+        return dataclasses.replace(self.base, prims=geo.PrimArrays.concat([self.base.prims, boxes]))
 
     def _up_into_unknown(self, boxes, t: float, z_top_ned: float):
         """Each upright box whose top has unknown space above it (no ray passed there lately and

@@ -443,3 +443,40 @@ def test_a_planar_map_keeps_what_the_scans_see_now_whatever_the_tilt_and_heading
         far = max(far, max(np.linalg.norm(k - seen) for k in corners) + rad)
     assert far <= r_trunk + 0.35, (far, boxes.center, boxes.half)
     assert set(boxes.kind.tolist()) == {geo.BOX}
+
+
+def test_a_replan_remembers_what_the_law_no_longer_steers_on():
+    """OnboardMap.route_map: the law steers on the objects within radius_m (6 m), a replan plans on
+    those within ROUTE_RADIUS_M (14 m). A trunk 10 m out is not in the law's map but is in the
+    route's, and a route planned on it goes round the trunk where one on the law's map goes
+    through it. With 6 m, the courtyard's back wall, seen and then left 8 m behind, was free
+    space to the next replan (sensing_walls: the planar sensor reached 2 of 8 walled worlds
+    with no map, 5 of 8 with the route's memory)."""
+    from types import SimpleNamespace
+
+    from offboard import frames
+    from offboard.config.maps import empty_map
+    from offboard.mission.routing import plan_for
+    from offboard.sense.onboard import ROUTE_RADIUS_M, OnboardMap
+    trunk, r_trunk = np.array([10.0, 0.0]), 0.3
+    src = _Scans()
+    ob = OnboardMap(src, empty_map("NED").with_ground_default(9.81), every_s=0.0, extrude=True)
+    p = np.array([0.0, 0.0, -2.0])
+    s = SimpleNamespace(has_position=True, has_attitude=True, t_pos_vehicle=1.0, p_ned=p,
+                        q_wxyz=frames.rot_to_quat(np.eye(3)))
+    src.queue.append(_planar_scan(1.0, p, np.eye(3), trunk, r_trunk))
+    law = ob.tick(s)
+    assert ob.radius_m < 10.0 - r_trunk < ROUTE_RADIUS_M
+    assert ob.n_sensed == 0 and len(law.prims) == 0                    # beyond the law's reach
+    route_map = ob.route_map(p, 1.0)
+    assert len(route_map.prims) == 1
+    goal = np.array([14.0, 0.0, -2.0])
+    through, _ = plan_for(law, 0.75, p, goal)
+    round_it, _ = plan_for(route_map, 0.75, p, goal)
+
+    def closest(route):
+        w = route.waypoints_ned
+        pts = np.concatenate([np.linspace(a, b, 200) for a, b in zip(w[:-1], w[1:])])
+        return float(np.min(np.linalg.norm(pts[:, :2] - trunk, axis=1)))
+    assert closest(through) < r_trunk
+    assert closest(round_it) > r_trunk + 0.75

@@ -120,11 +120,15 @@ def _stalling_mission(sensing: bool, closes_the_way: bool):
     f.log = lambda event, **kw: f.events.append(event)
     f._abort_with_hold = lambda outcome, why: f.aborted.append((outcome.value, why))
 
-    def replan(p, avoid):
+    f._route_map = lambda s: None
+
+    def replan(p, avoid, obstacle_map=None):
         if closes_the_way and avoid:
             raise NoRouteError("no collision-free route on the 0.25 m grid (3 voxels searched)")
-        return SimpleNamespace(remaining_m=10.0, ahead_ned=lambda d: np.array([1.0, 0.0, -1.5]),
-                               route=SimpleNamespace(waypoints_ned=[0, 1, 2], length_m=11.0))
+        new = SimpleNamespace(remaining_m=10.0, ahead_ned=lambda d: np.array([1.0, 0.0, -1.5]),
+                              route=SimpleNamespace(waypoints_ned=[0, 1, 2], length_m=11.0))
+        new.carry = lambda before: new
+        return new
     f.replan = replan
     return f
 

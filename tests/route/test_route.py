@@ -172,3 +172,87 @@ def test_the_200_m_city_has_a_route_near_the_straight_line():
     growth, _ = fitted_margins(m, 0.75, [s, g])
     assert route.length_m <= 1.25 * float(np.linalg.norm(g - s)), route.length_m
     assert _exact_route_clearance(m, route.waypoints_ned, growth, step=0.05) > 0.0
+
+
+def test_an_object_sensed_by_the_route_after_planning_slows_the_follower_before_it_is_beside_it():
+    """RouteFollower.rescore: a sensed map's refit brings a trunk 0.4 m beside the route 2 m ahead
+    of the vehicle. Rescored, the speed limit sees it now (v_min + c_v x its clearance); with the
+    planning-time scores it saw open space until the vehicle's own clearance fell (real PX4,
+    planar sensor, forest 2: the limit fell from 2 to 0.9 m/s in 0.25 s, 36 saturated ticks)."""
+    import dataclasses
+
+    from offboard import geometry as geo
+    from offboard.config.maps import empty_map
+    from offboard.mission.controller import inflated
+    m0 = empty_map("NED").with_ground_default(9.81)
+    p, g = np.array([0.0, 0.0, -2.0]), np.array([20.0, 0.0, -2.0])
+    route, _ = plan_for(m0, 0.75, p, g)
+    gains = load_gains(CONFIGS / "gains" / "sih_rate.yaml")
+
+    def follower():
+        return RouteFollower(route, inflated(m0, 0.75), kp=gains.kp, L=gains.goal_saturation_m, kv=gains.kv,
+                             v_max=2.0, v_min=gains.route_v_min_mps, c_v=gains.route_speed_per_m)
+    trunk = geo.PrimArrays(np.array([geo.BOX]), np.array([[2.0, 1.45, -2.0]]), np.eye(3)[None],
+                           np.array([[0.3, 0.3, 2.0]]), np.zeros(1), ("a sensed object",))
+    m1 = dataclasses.replace(m0, prims=geo.PrimArrays.concat([m0.prims, trunk]))   # its face 1.15 m off
+    stale, live = follower(), follower()
+    for f in (stale, live):
+        f.update(p)
+        assert f.v_lim == pytest.approx(2.0)
+    stale.obs = inflated(m1, 0.75)
+    live.rescore(inflated(m1, 0.75))
+    stale.update(p)
+    live.update(p)
+    assert stale.v_lim == pytest.approx(2.0)                      # the vehicle itself is 1.4 m clear
+    c = 1.15 - 0.75                                               # the route's clearance beside the trunk
+    # (the law's distance to a box runs up to 0.05 m under the true one: runner._sensed_growth)
+    assert live.v_lim == pytest.approx(gains.route_v_min_mps + gains.route_speed_per_m * c, abs=0.16)
+    assert live.v_lim < 1.3
+
+
+def test_the_speed_limit_falls_no_faster_than_the_braking_rate_and_a_replan_carries_it():
+    """RouteFollower.brake_mps2 (sensing: runner.SENSED_BRAKE_MPS2): a trunk sensed beside the route
+    pulls the clearance limit from 2 m/s toward ~0.6 m/s; it falls at 2 m/s^2 of mission time
+    (0.2 m/s an update), not in one update, reaches the new limit, and a replan's follower
+    (carry) goes on from where it was instead of starting again at v_max. Untimed updates (no t_s:
+    a map's flight before, or with brake_mps2 = inf) are unchanged."""
+    import dataclasses
+
+    from offboard import geometry as geo
+    from offboard.config.maps import empty_map
+    from offboard.mission.controller import inflated
+    m0 = empty_map("NED").with_ground_default(9.81)
+    p, g = np.array([0.0, 0.0, -2.0]), np.array([20.0, 0.0, -2.0])
+    route, _ = plan_for(m0, 0.75, p, g)
+    gains = load_gains(CONFIGS / "gains" / "sih_rate.yaml")
+
+    def follower():
+        return RouteFollower(route, inflated(m0, 0.75), kp=gains.kp, L=gains.goal_saturation_m, kv=gains.kv,
+                             v_max=2.0, v_min=gains.route_v_min_mps, c_v=gains.route_speed_per_m)
+    trunk = geo.PrimArrays(np.array([geo.BOX]), np.array([[2.0, 1.25, -2.0]]), np.eye(3)[None],
+                           np.array([[0.3, 0.3, 2.0]]), np.zeros(1), ("a sensed object",))
+    obs1 = inflated(dataclasses.replace(m0, prims=geo.PrimArrays.concat([m0.prims, trunk])), 0.75)
+    f = follower()
+    f.brake_mps2 = 2.0
+    f.update(p, 0.0)
+    assert f.v_lim == pytest.approx(2.0)
+    f.rescore(obs1)
+    seen = []
+    for k in range(1, 4):
+        f.update(p, 0.1 * k)
+        seen.append(f.v_lim)
+    assert seen == pytest.approx([1.8, 1.6, 1.4], abs=1e-9), seen
+    again = follower().carry(f)                    # a replan 0.1 s later, the trunk known
+    again.rescore(obs1)
+    again.update(p, 0.4)
+    assert again.brake_mps2 == 2.0 and again.v_lim == pytest.approx(1.2, abs=1e-9)
+    for k in range(5, 10):
+        again.update(p, 0.1 * k)
+    floor = gains.route_v_min_mps + gains.route_speed_per_m * 0.2       # the law's clearance beside it
+    assert again.v_lim == pytest.approx(floor, abs=0.16) and again.v_lim < 0.8
+    untimed = follower()
+    untimed.brake_mps2 = 2.0
+    untimed.update(p)
+    untimed.rescore(obs1)
+    untimed.update(p)
+    assert untimed.v_lim == pytest.approx(again.v_lim, abs=1e-9)   # no t_s: at once, as before
