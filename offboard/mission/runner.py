@@ -61,10 +61,6 @@ VIEW_NEAR_M = 0.3          # ... from this far out (the camera's 0.2 m minimum r
 VIEW_UNKNOWN_FRAC = 0.1    # ... more than this share of it unknown
 CAMERA_YAW_RATE_RADPS = 1.0   # sensing with a camera: the nose turns this fast (the gains' 0.5 left a
 #                               trunk 54 deg off the nose while the vehicle flew at it)
-SENSED_BRAKE_MPS2 = 2.0    # sensing: the route's clearance limit falls no faster (RouteFollower.brake_mps2)
-#                            an object sensed beside the route pulls the limit down in one refit, and
-#                            the law brakes as hard as the step asks: 1.9 -> 1.3 m/s in a tick, rates
-#                            saturated 0.4 s later (camera forest 12). 2 m/s^2 is ~12 deg of tilt
 
 
 def _replan(replan, p_ned, avoid, obstacle_map=None):
@@ -412,8 +408,7 @@ class Mission:
             self.ctl.set_map(m, self._sensed_growth(s, m), transfer=True)
             self._give_way(s, m, before)
             if self.follower is not None:
-                self.follower.rescore(self.ctl.obstacles)
-                self.follower.brake_mps2 = SENSED_BRAKE_MPS2
+                self.follower.obs = self.ctl.obstacles
                 self._replan_if_blocked(s)
         if self.face_travel and s.has_position and self.phase in (CLIMB, FLY):
             # the camera looks where the vehicle goes: along its horizontal velocity once it moves
@@ -597,7 +592,7 @@ class Mission:
         if f is None or self.follower is None:
             return
         f.obs = self.ctl.obstacles
-        self.follower = f.carry(self.follower)
+        self.follower = f
         self._t_route = -1e9
 
     def _stop_and_classify(self, why: str) -> None:
@@ -809,8 +804,7 @@ class Mission:
         if f is not None and self.replan is not None and self.report.replans < limit and not near_goal:
             self._avoid.append((mark, self.STALL_REGION_M))
             try:
-                self.follower = self.replan(np.array(s.p_ned, float), list(self._avoid),
-                                            self._route_map(s)).carry(f)
+                self.follower = self.replan(np.array(s.p_ned, float), list(self._avoid), self._route_map(s))
             except ValueError as exc:          # NoRouteError: nothing left round the stall
                 # sensing: the region may close the one way seen (a corridor is 3 m wide): plan
                 # on what is seen now without it; a map's flight has learnt nothing new
@@ -821,7 +815,7 @@ class Mission:
                     self._abort_with_hold(Outcome.STALLED, f"stalled {remaining:.1f} m from the goal and no route "
                                           f"round it ({exc})")
                     return True
-                self.follower = follower.carry(f)
+                self.follower = follower
             self.report.replans += 1
             self.progress.reset()
             self._t_route = -1e9
@@ -841,7 +835,7 @@ class Mission:
         now = self.clock.now()
         f.obs = self.ctl.obstacles                 # the law's surfaces (rebuilt when margins are fitted)
         if now - self._t_route >= self.cfg.route_update_s:
-            f.update(s.p_ned, now)
+            f.update(s.p_ned)
             self._t_route = now
         return f.subgoal_ned
 

@@ -5,9 +5,7 @@ The route is sampled every `sample_m`, each sample with the law's clearance to t
 At each update, for the vehicle at p:
   sigma_p   the arclength of the nearest sample, searched forward from the last one (monotone);
   s_gov     the smallest clearance of the route over the next `look_m` and at p itself;
-  v_lim     min(v_cap, max(v_min + c_v s_gov, its last value - brake_mps2 dt)), at most v_max:
-            the speed the law may reach there (brake_mps2 is inf unless the mission sets it:
-            sensing, where a refit can drop s_gov in one step);
+  v_lim     min(v_max, v_cap, v_min + c_v s_gov): the speed the law may reach there;
   D         the distance ahead at which the law's pull (pseudo-Huber, kp, L) balances its damping
             kv at v_lim: pull(D) = kv v_lim, capped at d_max;
   sigma_g   max(previous sigma_g, the farthest sample within sigma_p + max(D, look_m) in line of
@@ -71,21 +69,9 @@ class RouteFollower:
         self.switches = 0              # updates that moved the subgoal
         self.v_lim = self.v_max
         self.v_cap = math.inf          # a cap the mission sets from outside (the camera's view: runner.py)
-        self.brake_mps2 = math.inf     # the clearance limit falls no faster than this (update's t_s; runner.py)
-        self.v_gov, self.t_gov = self.v_max, None   # that limit at the last timed update
         self.goal = self.pts[0].copy()   # the law's goal (set by update)
         self.remaining_m = float(self.sigma[-1])   # the route still to fly from the vehicle (update)
 
-
-    def rescore(self, obs) -> None:
-        """The law's surfaces changed (a sensed map's refit): fly on these, and score the route
-        ahead of the vehicle on them, so that the speed limit sees an object sensed near the
-        route before the vehicle is beside it. The scores were the route's at planning: on real
-        PX4 a trunk mapped after the plan was seen by the speed limit only as the vehicle's own
-        clearance fell, and the limit went from 2 to 0.9 m/s in 0.25 s (36 saturated ticks)."""
-        self.obs = obs
-        j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + self.look_m + 1.0, side="right"))
-        self.clear[self.i_p:j] = clearance.at_points(obs, self.pts[self.i_p:j], 5.0)
 
     @property
     def subgoal_ned(self) -> np.ndarray:
@@ -131,14 +117,7 @@ class RouteFollower:
         the margin). A roof's edge between them still blocks it."""
         return segment_law_clear(self.obs, p_ned, q_ned, self.step, min(0.05, c_p - 0.05))
 
-    def carry(self, before: "RouteFollower") -> "RouteFollower":
-        """A replan's follower takes over the speed limit where `before` left it (and its
-        braking rate and the mission's cap): a new route does not restart it at v_max."""
-        self.brake_mps2, self.v_cap = before.brake_mps2, before.v_cap
-        self.v_gov, self.t_gov = before.v_gov, before.t_gov
-        return self
-
-    def update(self, p_ned, t_s: float | None = None) -> np.ndarray:
+    def update(self, p_ned) -> np.ndarray:
         """The subgoal for the vehicle at p (NED): toward the farthest route point in sight, at the
         distance D that makes the law settle at v_lim (beyond that point when it is nearer than D,
         so that a bend in the route does not slow the vehicle: the next update, 1/10 s later,
@@ -152,12 +131,7 @@ class RouteFollower:
         ahead = self.sigma <= self.sigma[self.i_p] + self.look_m
         c_p = law_clearance(self.obs, p, 5.0)
         s_gov = min(float(self.clear[self.i_p:][ahead[self.i_p:]].min()), c_p)
-        v_gov = min(self.v_max, self.v_min + self.c_v * max(0.0, s_gov))
-        if t_s is not None and self.t_gov is not None and math.isfinite(self.brake_mps2):
-            # what is sensed can pull the limit down in one refit: no faster than the vehicle brakes
-            v_gov = max(v_gov, self.v_gov - self.brake_mps2 * max(0.0, float(t_s) - self.t_gov))
-        self.v_gov, self.t_gov = v_gov, (None if t_s is None else float(t_s))
-        self.v_lim = min(v_gov, self.v_cap)
+        self.v_lim = min(self.v_max, self.v_cap, self.v_min + self.c_v * max(0.0, s_gov))
         D = pull_distance(self.v_lim, self.kp, self.L, self.kv, self.d_max)
         j = int(np.searchsorted(self.sigma, self.sigma[self.i_p] + max(D, self.look_m), side="right")) - 1
         j = max(self.i_g, min(n - 1, j))

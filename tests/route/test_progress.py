@@ -125,10 +125,8 @@ def _stalling_mission(sensing: bool, closes_the_way: bool):
     def replan(p, avoid, obstacle_map=None):
         if closes_the_way and avoid:
             raise NoRouteError("no collision-free route on the 0.25 m grid (3 voxels searched)")
-        new = SimpleNamespace(remaining_m=10.0, ahead_ned=lambda d: np.array([1.0, 0.0, -1.5]),
-                              route=SimpleNamespace(waypoints_ned=[0, 1, 2], length_m=11.0))
-        new.carry = lambda before: new
-        return new
+        return SimpleNamespace(remaining_m=10.0, ahead_ned=lambda d: np.array([1.0, 0.0, -1.5]),
+                               route=SimpleNamespace(waypoints_ned=[0, 1, 2], length_m=11.0))
     f.replan = replan
     return f
 
