@@ -12,6 +12,6 @@ if [ ! -x .venv/bin/python ]; then "$PY" -m venv .venv; fi
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
 .venv/bin/python -m pip install -q -e '.[test]'
 .venv/bin/ruff check .
-.venv/bin/python -m pytest -n 2 -m "not realtime and not soak" --ignore=tests/px4 "$@"
+.venv/bin/python -m pytest -n 2 -m "not realtime and not soak" --ignore=tests/px4 --durations=25 "$@"
 .venv/bin/python -m pytest -p no:xdist -m "realtime and not soak" --ignore=tests/px4 "$@"
 exec .venv/bin/python -m pytest -p no:xdist tests/px4 -ra
