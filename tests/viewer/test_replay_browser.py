@@ -124,7 +124,15 @@ def test_sensed_map_replay_in_chromium(sensed, chromium_page):
     # the planar sensor's map is one layer (docs/SENSING.md): ~10 voxels near the goal, 0 at the start
     page.wait_for_function(f"() => ({count})()[0] > 5", timeout=10_000)
     vox_end, box_end = page.evaluate(count)
-    last = int(rec["box_update"].max())
+    # the update the replay shows at the end: the last of those it carries (payload's pick) whose
+    # time is at or before the log's last row (an update can come after the last logged tick)
+    from offboard.viewer.payload import SENSED_UPDATES_MAX
+    with open(sensed["log"], newline="") as fh:
+        t_end = float(list(csv.DictReader(fh))[-1]["t"])
+    tm = rec["t_mission"]
+    carried = np.unique(np.linspace(0, len(tm) - 1, min(len(tm), SENSED_UPDATES_MAX)).round().astype(int))
+    shown = [int(u) for u in carried if round(float(tm[u]), 3) <= t_end]
+    last = shown[-1] if shown else int(carried[0])
     sel = rec["box_update"] == last
     n_round = int((rec["box_radius"][sel] > 0).sum())          # an upright capsule: 2 rims of 17
     n_boxes = int(sel.sum()) - n_round                         # points and 4 uprights, each with a gap;
