@@ -803,14 +803,14 @@ class Mission:
         limit = self.MAX_REPLANS_SENSING if sensing else self.MAX_REPLANS
         if f is not None and self.replan is not None and self.report.replans < limit and not near_goal:
             self._avoid.append((mark, self.STALL_REGION_M))
+            known = self._route_map(s)
             try:
-                self.follower = self.replan(np.array(s.p_ned, float), list(self._avoid), self._route_map(s))
+                self.follower = self.replan(np.array(s.p_ned, float), list(self._avoid), known)
             except ValueError as exc:          # NoRouteError: nothing left round the stall
                 # sensing: the region may close the one way seen (a corridor is 3 m wide): plan
                 # on what is seen now without it; a map's flight has learnt nothing new
                 self._avoid.pop()
-                follower = (_replan(self.replan, np.array(s.p_ned, float), list(self._avoid), self._route_map(s))
-                            if sensing else None)
+                follower = _replan(self.replan, np.array(s.p_ned, float), list(self._avoid), known) if sensing else None
                 if follower is None:
                     self._abort_with_hold(Outcome.STALLED, f"stalled {remaining:.1f} m from the goal and no route "
                                           f"round it ({exc})")
